@@ -148,9 +148,9 @@ def _fields(spec) -> str:
 
 
 def _layout(spec) -> str:
-    from flexrail.curve.guard import refuse_curved_layout
+    from flexrail.curve.describe import describe_layout
 
-    return refuse_curved_layout(spec)
+    return describe_layout(spec)
 
 
 def _channels(spec) -> str:

@@ -1,8 +1,7 @@
-"""Curved track groundwork (issue 15): layout geometry, quasi-static quantities, the run guard.
+"""Curved track (issue 15): layout geometry, quasi-static quantities, the curve's terms in the time loop.
 
-What exists: the ``[[track.layout]]`` spec (flexrail.config.layout), the layout geometry along s
-(:mod:`flexrail.curve.geometry`), the quasi-static quantities (:mod:`flexrail.curve.quasi_static`) and the
-curving indices (:mod:`flexrail.post.curving`). What does **not** exist yet: the time-loop equations on a
-curve (docs/theory/curves.md, "Not yet done"); :func:`flexrail.curve.guard.refuse_curved_layout` refuses such
-a run.
+The ``[[track.layout]]`` spec (flexrail.config.layout), the layout geometry along s
+(:mod:`flexrail.curve.geometry`), the quasi-static quantities (:mod:`flexrail.curve.quasi_static`), the
+curvilinear equations as the kernel applies them (:mod:`flexrail.curve.kernel`) and the curving indices
+(:mod:`flexrail.post.curving`). Theory: docs/theory/curves.md.
 """

@@ -2,7 +2,8 @@
 
 Signs: kappa is the signed curvature (+ right-hand), h the signed cant and phi = asin(h / e) the signed
 cant angle (both + for a right-hand curve's normal cant), e the cant base (2 b0,
-:func:`flexrail.curve.geometry.cant_base`), g = 9.80665 m/s^2. For a left-hand curve every signed result
+:func:`flexrail.curve.geometry.cant_base`), g = flexrail.constants.GRAVITY (9.81 m/s^2, the value of the
+vehicle's loads, so that these formulas describe the simulated vehicle). For a left-hand curve every signed result
 changes sign with kappa, h and phi; magnitudes are the same.
 
 * cant deficiency (EN 13803 definition with e = 2 b0):      h_d = e v^2 kappa / g - h        [m]
@@ -19,9 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-# [m/s^2] standard gravity. NB: the vehicle's static loads use flexrail.vehicle.model.GRAVITY = 9.81
-# (Zhai-method codes); the two must become one when the time loop runs curves (the balancing-speed check).
-G = 9.80665
+from flexrail.constants import GRAVITY as G  # [m/s^2]
 
 
 def _check_base(e: float) -> float:

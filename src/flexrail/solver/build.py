@@ -12,7 +12,8 @@ from flexrail import cache
 from flexrail.config.contact import ContactSpec
 from flexrail.config.root import FlexrailSpec
 from flexrail.config.track import TrackSpec
-from flexrail.curve.guard import refuse_curved_layout
+from flexrail.curve.geometry import layout_of
+from flexrail.curve.kernel import build_curve_model
 from flexrail.contact.creep import CREEP_MODELS
 from flexrail.contact.table import ContactTable, build_contact_table
 from flexrail.errors import ConfigError
@@ -156,7 +157,6 @@ def build_simulation(spec: FlexrailSpec) -> Simulation:
     The track model and the contact table are cached by their spec (a sweep or a test builds
     them once per process) and shared: they are read-only, each run's scratch is its own Data.
     """
-    refuse_curved_layout(spec)
     check_channels(spec.output.channels)
     vehicle = build_vehicle(spec)
     track = _track(spec.track.modal_json())
@@ -177,6 +177,7 @@ def build_simulation(spec: FlexrailSpec) -> Simulation:
     kveh, cp = kernel_vehicle(vehicle), contact_parameters(spec)
     z, wtable = np.ascontiguousarray(z), np.ascontiguousarray(wdef.table)
     exc = Excitation(float(x0), float(dx), z, bool(wdef.any), wtable, float(wdef.dtheta))
-    model = Model(kveh, yd, track, table, cp, exc, float(x_start), wheel_flexibility(track, vehicle.wheelset_x))
+    curve = build_curve_model(layout_of(spec) if spec.track.layout else None, vehicle)
+    model = Model(kveh, yd, track, table, cp, exc, float(x_start), wheel_flexibility(track, vehicle.wheelset_x), curve)
     return Simulation(spec, vehicle, kveh, yd, track, table, cp, x0, dx, z, bool(wdef.any), wtable, float(wdef.dtheta),
                       x_start, n_steps, model)

@@ -29,9 +29,10 @@ from flexrail.solver.wheel_rail import (
     R_ANGLE, R_FX, R_FY, R_FZ, R_MX, R_MY, R_MZ, R_MSP, R_NORMAL, R_NORMAL_FLANGE, R_NPTS, R_PEN, R_RADIUS,
     R_OUTSIDE, R_RAIL_ARM, R_TX, R_TY, R_TY0, R_TY1, R_XISP, R_XIX, R_XIY, R_YRAIL, R_YWHEEL, wheel_rail_forces,
 )
+from flexrail.curve.kernel import C_DWID, C_KAPPA, C_WID, curve_terms
 from flexrail.track.kernels import rail_kinematics, track_pads, track_rails
 from flexrail.track.residual import residual_flexibility
-from flexrail.vehicle.dummy import dummy_centre, wheel_pose
+from flexrail.vehicle.dummy import P_VX, P_VYAW, dummy_centre, wheel_pose
 from flexrail.vehicle.layout import SPIN, modes_base, wheelset_base
 from flexrail.vehicle.yaw_damper import advance_elongation, yaw_damper_forces
 
@@ -120,9 +121,24 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     _wheel_inputs(model, t, dt, xt, vt, at, ws, tw)
     for i in range(av.size):
         ws.fv[i] = veh.force[i]
+    cv = model.curve
+    xs, vs = xv, vv  # the coordinates the suspension sees: x + G, v + dG/dt in a curve (flexrail.curve.kernel)
+    if cv.on:
+        s_car = model.x_start + speed * t - veh.wheelset_x[0]
+        curve_terms(cv, speed, s_car, dt, ws.cl, ws.cl_prev, xv, vv, ws.xg, ws.vg, ws.fv)
+        xs, vs = ws.xg, ws.vg
+        for w in range(8):  # gauge widening: each rail shifted outward by w / 2
+            c = ws.cl[3 + w // 2]
+            sigma = 2.0 * (w % 2) - 1.0
+            ws.irr[w, 1] += 0.5 * sigma * c[C_WID]
+            ws.irr[w, 3] += 0.5 * sigma * c[C_DWID]
     for w in range(8):
         j, side = w // 2, w % 2
         wheel_pose(xv, vv, j, side, veh.n_modes, veh.seat_shape, veh.seat_slope, speed, veh.r0, veh.b0, ws.pose)
+        if cv.on:  # the wheelset's absolute yaw rate: its frame turns at v kappa, the rails do not
+            wz = speed * ws.cl[3 + j, C_KAPPA]
+            ws.pose[P_VYAW] += wz
+            ws.pose[P_VX] -= (2.0 * side - 1.0) * veh.b0 * wz
         if exc.wdef_active:  # wheel defect: radial deviation (material missing > 0) widens the gap
             theta = speed * t / veh.r0 + xv[wheelset_base(j) + SPIN]
             wheel_defect_at(exc.wdef_table, exc.wdef_dtheta, j, side, theta, ws.wdef)
@@ -138,9 +154,9 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
         ws.mx[w] = res[R_RAIL_ARM] * ws.fz[w]
         dummy_centre(ws.pose, side, veh.b0, ws.dummy[w])
     if yd.on:
-        yaw_damper_forces(yd, ws.yd_e, xv, ws.yd_f, ws.fv)
-    _csr_sub(veh.k_ptr, veh.k_idx, veh.k_val, xv, ws.fv)
-    _csr_sub(veh.c_ptr, veh.c_idx, veh.c_val, vv, ws.fv)
+        yaw_damper_forces(yd, ws.yd_e, xs, ws.yd_f, ws.fv)
+    _csr_sub(veh.k_ptr, veh.k_idx, veh.k_val, xs, ws.fv)
+    _csr_sub(veh.c_ptr, veh.c_idx, veh.c_val, vs, ws.fv)
     for i in range(av.size):
         av[i] = ws.fv[i] * veh.inv_mass[i]
     track_rails(model.track, tw, xt, ws.wheel_x, ws.wheel_rail, ws.fz, ws.fy, ws.mx, dt, at)

@@ -16,6 +16,7 @@ import numpy as np
 from scipy import sparse
 
 from flexrail.contact.geometry import NFIELDS
+from flexrail.curve.kernel import NCL
 from flexrail.solver.wheel_rail import NPT, NRES, ContactParams
 from flexrail.track.model import TrackModel, TrackWork, new_track_work
 from flexrail.vehicle.dummy import NPOSE
@@ -80,6 +81,7 @@ class Model(NamedTuple):
     excitation: Excitation
     x_start: float  # [m] track position of the front wheelset at t = 0
     wheel_flex: np.ndarray  # (8, 8, 3) left-out rail modes' flexibility between two wheels of one rail
+    curve: object  # flexrail.curve.kernel.CurveModel (on = 0: straight track)
 
 
 class State(NamedTuple):
@@ -130,6 +132,10 @@ class Workspace(NamedTuple):
     nyq: np.ndarray  # (8,) int consecutive sign alternations of the lateral force (state)
     nyq_f: np.ndarray  # (8, 2) last lateral force and its last step-to-step change [N] (state)
     wwload: np.ndarray  # (8, 3) fz, fy, mx of the last step, for the other wheels' residual deflection (state)
+    xg: np.ndarray  # (n_v,) coordinates the suspension sees in a curve: x + G (flexrail.curve.kernel)
+    vg: np.ndarray  # (n_v,) ... and their rates v + dG/dt
+    cl: np.ndarray  # (7, NCL) centre-line values at each body's position
+    cl_prev: np.ndarray  # (7, NCL) ... one step back
 
 
 def new_workspace(n_vehicle: int) -> Workspace:
@@ -138,7 +144,7 @@ def new_workspace(n_vehicle: int) -> Workspace:
         z(NPOSE), z((8, 6)), z(8), z((8, 4)), z((2, NFIELDS)), z(4), z(3), z((8, NRES)), z(8),
         np.zeros(8, np.int64), z(8), z(8), z(8), z(n_vehicle), z((8, 4)), z(2), np.zeros(8, np.int64),
         np.zeros(1, np.int64), z(4), z(4), z((8, 3)), z((8, 2)), z((2, NPT)), np.zeros(8, np.int64), z((8, 2)),
-        z((8, 3)),
+        z((8, 3)), z(n_vehicle), z(n_vehicle), z((7, NCL)), z((7, NCL)),
     )
 
 

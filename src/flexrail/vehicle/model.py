@@ -21,12 +21,12 @@ from typing import NamedTuple
 import numpy as np
 
 from flexrail.config.root import FlexrailSpec
+from flexrail.constants import GRAVITY  # noqa: F401  (re-exported)
 from flexrail.vehicle.layout import ROLL, YAW, VehicleLayout
 from flexrail.vehicle.suspension import VehicleGeometry, suspension_matrices
 from flexrail.wheelset.gyroscopic import spin_gyroscopic
 from flexrail.wheelset.modes import bending_modes
 
-GRAVITY = 9.81  # m/s^2, as in Zhai-method codes
 RIGID_INERTIA_TOLERANCE = 0.25  # warn when the rigid roll/yaw inertia and the beam model's differ by more
 log = logging.getLogger("flexrail")
 
