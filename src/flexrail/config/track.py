@@ -117,8 +117,8 @@ class TrackSpec(Spec):
     layout: tuple[SegmentSpec, ...] = F(
         (),
         "track alignment: [[track.layout]] tables with kind = straight, transition or curve, in the direction of "
-        "travel from s = 0 (empty = straight track). Curved track is not yet integrated in the time loop: a run "
-        "with a non-empty layout is refused (docs/theory/curves.md)",
+        "travel from s = 0 (empty = straight track); the bodies and the track follow it in curvilinear "
+        "coordinates (docs/theory/curves.md)",
     )
 
     def modal_json(self) -> str:

@@ -237,8 +237,9 @@ def _diagnose(sim: Simulation, status: int, index: int, t: float) -> SimulationD
             f"{sim.x_start + sim.spec.solver.speed * t:.2f} m): the explicit step dt = {dt:g} s is unstable for this "
             "contact. Likely causes: flange contact (the flange's normal force on the rail head's small effective "
             "lateral mass is stiffer than the step check assumes: it checks the centred tread contact), or "
-            "saturated creep at low speed; flange contact needs solver.time_step <= 5e-5 s with the default rail "
-            "basis (or a lower track.cutoff_frequency_lateral).")
+            "saturated creep at low speed; flange contact (tight curves) needs solver.time_step <= 5e-5 s with "
+            "track.cutoff_frequency_lateral <= 1000 Hz, or <= 2.5e-5 s with the 1.5 kHz default basis "
+            "(docs/theory/curves.md, 'Flange contact and the step').")
     names = VehicleLayout(sim.vehicle.n_modes).names()
     dof = names[index] if index < nv else f"track DOF {index - nv}"
     return SimulationDiverged(
