@@ -4,7 +4,9 @@ Run:  python benches/bench_coupled.py [--duration 2.0] [--json OUT] [--skip-swee
 
 Reports, in one process on one core:
 * the real-time factor RTF = wall seconds per simulated second of the compiled loop for the
-  zhong2014 paper case (300 km/h, random irregularity), flexible (2 modes per plane) and rigid;
+  zhong2014 paper case (300 km/h, random irregularity), flexible (2 modes per plane) and rigid, and the
+  flexible case in a curve (the R = 7000 m layout of tests/curve, the car in its transition: the curve's
+  terms cost the same anywhere along a layout);
 * the per-step cost of the plain NumPy implementation of the same equations
   (flexrail.solver.reference) and the speed ratio against the kernel;
 * the model sizes and the dt-convergence of the wheel-rail forces: the largest difference of the
@@ -41,6 +43,10 @@ from flexrail.solver.equilibrium import initial_state
 from flexrail.solver.reference import run_numpy
 from flexrail.solver.simulate import _run, data_of
 from flexrail.solver.stability import check_time_step
+
+
+CURVE = ["axle.n_modes=2", 'track.layout=[{kind="straight",length=30.0},{kind="transition",length=300.0},'
+         '{kind="curve",length=5000.0,radius=7000.0,direction="right",cant=0.175}]']
 
 
 def loop_rtf(overrides: list[str]) -> tuple[float, dict]:
@@ -163,16 +169,16 @@ def main() -> None:
         return
     base = [f"solver.duration={args.duration}"]
     loop_rtf(["solver.duration=0.05"])  # compile / load the Numba cache
-    for label, extra in (("flexible", ["axle.n_modes=2"]), ("rigid", ["axle.n_modes=0"])):
+    for label, extra in (("flexible", ["axle.n_modes=2"]), ("rigid", ["axle.n_modes=0"]), ("curve", CURVE)):
         rtf, sizes = loop_rtf(base + extra)
-        step_numpy = numpy_step_cost(base + extra)
+        step_numpy = numpy_step_cost(base + extra) if label != "curve" else float("nan")  # NumPy: straight only
         rtf_numpy = step_numpy / sizes["dt_s"]
         results[label] = {"rtf": rtf, "us_per_step": rtf * sizes["dt_s"] * 1e6, "numpy_rtf": rtf_numpy,
                           "speedup_over_numpy": rtf_numpy / rtf, **sizes}
     results["dt_convergence_flexible"] = dt_convergence(["axle.n_modes=2"])
     print("| case | RTF (wall s / sim s) | us per step | NumPy RTF | speed-up | vehicle DOF | track DOF | dt | stable dt |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for label in ("flexible", "rigid"):
+    for label in ("flexible", "rigid", "curve"):
         r = results[label]
         print(f"| {label} | {r['rtf']:.3f} | {r['us_per_step']:.1f} | {r['numpy_rtf']:.0f} | {r['speedup_over_numpy']:.0f}x "
               f"| {r['vehicle_dof']} | {r['track_dof']} | {r['dt_s']:g} | {r['stable_dt_s']:.3g} |")

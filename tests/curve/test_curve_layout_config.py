@@ -112,3 +112,24 @@ def test_straight_run_passes_the_layout_check():
     report = validate(load_config(), stability=False)
     check = [c for c in report.checks if c.name == "track layout"][0]
     assert check.ok and "straight track" in check.detail
+
+
+def test_the_check_warns_of_flange_contact_and_a_large_a_q(caplog):
+    """A tight curve with the default step, and a curve far beyond its balancing speed, are named in warnings."""
+    import logging
+
+    from flexrail.validate import validate
+
+    spec = load_config(overrides=[layout(LEAD, TRANS % 50, CURVE % 600, TRANS % 50, LEAD)])  # 300 km/h on R 600
+    with caplog.at_level(logging.WARNING, logger="flexrail"):
+        validate(spec, stability=False)
+    text = caplog.text
+    # 83.333^2 / 600 cos(phi) - 9.81 sin(phi), phi = asin(0.1 / 1.493): 11.549 x 0.99776 - 0.657 = 10.89 m/s^2
+    assert "track.layout.2" in text and "a_q = +10.89" in text
+    assert "solver.time_step <= 5e-5 s" in text
+    caplog.clear()
+    ok = load_config(overrides=[layout(LEAD, TRANS % 50, CURVE % 600, TRANS % 50, LEAD), "solver.speed=20",
+                                "solver.time_step=5e-5", "track.cutoff_frequency_lateral=1000"])
+    with caplog.at_level(logging.WARNING, logger="flexrail"):
+        validate(ok, stability=False)
+    assert "track.layout" not in caplog.text

@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
+import logging
 import math
+
+log = logging.getLogger("flexrail")
+A_Q_WARN = 1.5  # [m/s^2] |a_q| above the usual design limits of passenger lines (cant deficiency ~150-180 mm)
+FLANGE_RADIUS = 1500.0  # [m] below this radius the leading wheelsets of the preset car run on their flanges
 
 
 def describe_layout(spec) -> str:
@@ -21,6 +26,17 @@ def describe_layout(spec) -> str:
         phi = math.asin(h / layout.cant_base)
         a_q = float(quasi_static.uncompensated_acceleration(v, kappa, phi))
         vb = float(quasi_static.balancing_speed(1.0 / abs(kappa), abs(h), layout.cant_base)) if h else 0.0
-        parts.append(f"curve {i}: R = {1 / abs(kappa):g} m {'right' if kappa > 0 else 'left'}, cant {abs(h) * 1e3:g} mm, "
+        R = 1.0 / abs(kappa)
+        parts.append(f"curve {i}: R = {R:g} m {'right' if kappa > 0 else 'left'}, cant {abs(h) * 1e3:g} mm, "
                      f"s = {s0:g}-{s1:g} m, a_q = {a_q:+.3f} m/s^2 at {v * 3.6:g} km/h (balancing {vb * 3.6:.1f} km/h)")
+        if abs(a_q) > A_Q_WARN:
+            log.warning("track.layout.%d: R = %g m at solver.speed = %g m/s gives an uncompensated lateral acceleration "
+                        "a_q = %+.2f m/s^2, beyond the usual limits (about 1-1.5 m/s^2): expect flange contact, "
+                        "high Y/Q and possibly a run stopped for leaving the contact table", i, R, v, a_q)
+        dt, lat = float(spec.solver.time_step), float(spec.track.cutoff_frequency_lateral)
+        if R < FLANGE_RADIUS and (dt > 5e-5 or (dt > 2.5e-5 and lat > 1000.0)):
+            log.warning("track.layout.%d: on R = %g m the leading wheelsets run in flange contact, which needs "
+                        "solver.time_step <= 5e-5 s with track.cutoff_frequency_lateral <= 1000 Hz (or <= 2.5e-5 s "
+                        "with a finer basis); at time_step = %g s, cutoff %g Hz the run may stop with a near-Nyquist "
+                        "diagnosis (docs/theory/curves.md, section 7)", i, R, dt, lat)
     return f"{len(kinds)} segments ({what}); " + "; ".join(parts)
