@@ -358,6 +358,9 @@ def zero_crossing(speeds: np.ndarray, zeta: np.ndarray) -> tuple[float | None, b
 def preset_notes(spec) -> list[str]:
     """Where the zhong2014 car's stability rests on assumed values."""
     notes = []
+    if spec.track.layout:
+        notes.append(f"track.layout has {len(spec.track.layout)} segments: the linear analysis is of straight track "
+                     "(the layout is not used); the runs of `flexrail stability nonlinear` follow it")
     if getattr(spec, "name", "") == "zhong2014":
         v = spec.vehicle
         notes.append(f"zhong2014: the secondary lateral stiffness K_ty = {v.secondary.ky:.4g} N/m is Table A1 as printed "
