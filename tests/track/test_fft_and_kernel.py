@@ -19,10 +19,10 @@ def test_fft_matches_numpy(n):
     rng = np.random.default_rng(n)
     a = rng.standard_normal(n) + 1j * rng.standard_normal(n)
     fwd = a.copy()
-    fft_inplace(fwd, fft_axes(), True)
+    fft_inplace(fwd, fft_axes(), 1.0)
     np.testing.assert_allclose(fwd, np.fft.fft(a), rtol=0, atol=1e-12 * np.abs(a).sum())
     inv = a.copy()
-    fft_inplace(inv, fft_axes(), False)
+    fft_inplace(inv, fft_axes(), -1.0)
     np.testing.assert_allclose(inv, n * np.fft.ifft(a), rtol=0, atol=1e-12 * np.abs(a).sum())
 
 

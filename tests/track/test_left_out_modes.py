@@ -100,7 +100,7 @@ def _receptance_time_domain(model, x, freq, dt=2e-5, periods=40):
     out = np.zeros(n + 1)
     tw = new_track_work(model)
     q, qd = np.zeros(model.n_dof), np.zeros(model.n_dof)
-    set_wheel_residual(model, tw, np.array([x]), np.zeros(1, np.int64), np.zeros(1), np.zeros(1), np.zeros(1), False)
+    set_wheel_residual(model, tw, np.array([x]), np.zeros(1, np.int64), np.zeros(1), np.zeros(1), np.zeros(1), 0.0)
     _harmonic_run(model, tw, q, qd, x, 1.0, 2 * np.pi * freq, dt, n, out)
     t = np.arange(n + 1) * dt
     keep = t > 0.5 * t[-1]  # after the start transient (track damping ratio > 0.1 at these frequencies)

@@ -52,10 +52,38 @@ def _csr_sub(ptr, idx, val, x, out):
 
 
 @njit(cache=True)
-def _wheel_inputs(model, t, dt, xt, vt, at, ws, tw):
-    """Track positions of the wheels, pad forces and foundation accelerations (into ``at``), rail
-    kinematics and irregularity under every wheel."""
-    veh, track, exc = model.vehicle, model.track, model.excitation
+def _add_wheel_loads(veh, j, side, res, fv):
+    """Generalised forces of one wheel's contact on its wheelset (rigid DOF and bending modes)."""
+    sigma = 2.0 * side - 1.0
+    b0 = veh.b0
+    b = wheelset_base(j)
+    fx, fy, fz = res[R_FX], res[R_FY], res[R_FZ]
+    mx, my, mz = res[R_MX], res[R_MY], res[R_MZ]
+    fv[b] += fy
+    fv[b + 1] += fz
+    fv[b + 2] += mx + sigma * b0 * fz
+    fv[b + 3] += mz - sigma * b0 * fx
+    fv[b + 4] += -my
+    n = veh.n_modes
+    m0 = modes_base(n, j)
+    for i in range(n):
+        fv[m0 + i] += fz * veh.seat_shape[0, side, i] + mx * veh.seat_slope[0, side, i]
+        fv[m0 + n + i] += fx * veh.seat_shape[1, side, i] - mz * veh.seat_slope[1, side, i]
+
+
+@njit(cache=True)
+def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
+    """Accelerations of vehicle (av) and track (at) at time t; per-wheel results in ws.res.
+
+    model: the immutable Model; ws, tw: the run's Workspace and TrackWork (flexrail.solver.state).
+    dt: the step since the last call, over which the lateral creep forces relax (ws.ty holds their
+    last values, flexrail.solver.wheel_rail); dt = 0 (static solves) takes the steady creep law.
+    """
+    veh, yd, exc, cp, track = model.vehicle, model.yaw_dampers, model.excitation, model.contact, model.track
+    speed = cp.speed
+    # track positions of the wheels, pad forces and foundation accelerations (into at), rail kinematics
+    # and irregularity under every wheel (one function with the rest: each compiled function that takes the
+    # Model costs its compilation again)
     x_front = model.x_start + model.contact.speed * t
     for w in range(8):
         j = w // 2
@@ -86,39 +114,6 @@ def _wheel_inputs(model, t, dt, xt, vt, at, ws, tw):
         ws.irr[w, 1] = ws.irr8[2 + side]
         ws.irr[w, 2] = ws.irr8[4 + side]
         ws.irr[w, 3] = ws.irr8[6 + side]
-
-
-@njit(cache=True)
-def _add_wheel_loads(veh, j, side, res, fv):
-    """Generalised forces of one wheel's contact on its wheelset (rigid DOF and bending modes)."""
-    sigma = 2.0 * side - 1.0
-    b0 = veh.b0
-    b = wheelset_base(j)
-    fx, fy, fz = res[R_FX], res[R_FY], res[R_FZ]
-    mx, my, mz = res[R_MX], res[R_MY], res[R_MZ]
-    fv[b] += fy
-    fv[b + 1] += fz
-    fv[b + 2] += mx + sigma * b0 * fz
-    fv[b + 3] += mz - sigma * b0 * fx
-    fv[b + 4] += -my
-    n = veh.n_modes
-    m0 = modes_base(n, j)
-    for i in range(n):
-        fv[m0 + i] += fz * veh.seat_shape[0, side, i] + mx * veh.seat_slope[0, side, i]
-        fv[m0 + n + i] += fx * veh.seat_shape[1, side, i] - mz * veh.seat_slope[1, side, i]
-
-
-@njit(cache=True)
-def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
-    """Accelerations of vehicle (av) and track (at) at time t; per-wheel results in ws.res.
-
-    model: the immutable Model; ws, tw: the run's Workspace and TrackWork (flexrail.solver.state).
-    dt: the step since the last call, over which the lateral creep forces relax (ws.ty holds their
-    last values, flexrail.solver.wheel_rail); dt = 0 (static solves) takes the steady creep law.
-    """
-    veh, yd, exc, cp = model.vehicle, model.yaw_dampers, model.excitation, model.contact
-    speed = cp.speed
-    _wheel_inputs(model, t, dt, xt, vt, at, ws, tw)
     for i in range(av.size):
         ws.fv[i] = veh.force[i]
     cv = model.curve
@@ -166,20 +161,21 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
 
 
 @njit(cache=True)
-def _record(row, ws, xv, av, h_head):
+def _record(row, res, fz, fy, mx, dummy, rk, rres, irr, xv, av, h_head):
+    """One record row (flexrail.results.record_layout) from the Workspace arrays it reads."""
     for w in range(8):
-        r, o = ws.res[w], w * NREC_WHEEL
-        row[o + W_Q], row[o + W_Y] = ws.fz[w], ws.fy[w]
+        r, o = res[w], w * NREC_WHEEL
+        row[o + W_Q], row[o + W_Y] = fz[w], fy[w]
         row[o + W_N], row[o + W_NFLANGE], row[o + W_PEN] = r[R_NORMAL], r[R_NORMAL_FLANGE], r[R_PEN]
         row[o + W_YRAIL], row[o + W_YWHEEL] = r[R_YRAIL], r[R_YWHEEL]
         row[o + W_ANGLE], row[o + W_RADIUS] = r[R_ANGLE], r[R_RADIUS]
         row[o + W_XIX], row[o + W_XIY], row[o + W_XISP] = r[R_XIX], r[R_XIY], r[R_XISP]
         row[o + W_TX], row[o + W_TY], row[o + W_MSP], row[o + W_NPTS] = r[R_TX], r[R_TY], r[R_MSP], r[R_NPTS]
         for k in range(4):
-            row[o + W_DY + k] = ws.dummy[w, k]
-        row[o + W_RAIL_Z] = ws.rk[w, 0] + ws.rres[w, 0] * ws.fz[w]  # modes + left-out modes
-        row[o + W_RAIL_Y] = ws.rk[w, 2] + ws.rres[w, 1] * ws.fy[w] + h_head * ws.rres[w, 2] * ws.mx[w]
-        row[o + W_IRR_Z], row[o + W_IRR_Y] = ws.irr[w, 0], ws.irr[w, 1]
+            row[o + W_DY + k] = dummy[w, k]
+        row[o + W_RAIL_Z] = rk[w, 0] + rres[w, 0] * fz[w]  # modes + left-out modes
+        row[o + W_RAIL_Y] = rk[w, 2] + rres[w, 1] * fy[w] + h_head * rres[w, 2] * mx[w]
+        row[o + W_IRR_Z], row[o + W_IRR_Y] = irr[w, 0], irr[w, 1]
     o = VEHICLE_OFFSET
     n = xv.size
     for i in range(n):
@@ -237,6 +233,7 @@ def run_chunk(model, data, n_steps, step0, dt, psi, phi, lift_steps, record, rec
                 ws.bad_dof[0] = w
                 return STATUS_TABLE, s + 1, rec_row
         if (n + 1) % rec_every == 0 and rec_row < record.shape[0]:
-            _record(record[rec_row], ws, st.xv, st.av, model.track.h_head)
+            _record(record[rec_row], ws.res, ws.fz, ws.fy, ws.mx, ws.dummy, ws.rk, ws.rres, ws.irr, st.xv, st.av,
+                    model.track.h_head)
             rec_row += 1
     return STATUS_OK, n_steps, rec_row

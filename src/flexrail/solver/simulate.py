@@ -135,7 +135,7 @@ def data_of(sim: Simulation, st, ws) -> Data:
 
     tw = new_track_work(sim.track)
     set_wheel_residual(sim.track, tw, ws.wheel_x, ws.wheel_rail, ws.wwload[:, 0].copy(), ws.wwload[:, 1].copy(),
-                       ws.wwload[:, 2].copy(), False)
+                       ws.wwload[:, 2].copy(), 0.0)
     track_pads(sim.track, tw, st.xt, st.vt, 0.0, np.zeros(sim.track.n_dof))
     return Data(st, ws, tw)
 

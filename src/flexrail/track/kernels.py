@@ -73,7 +73,7 @@ def _seat_kinematics(m, tw, q, qd, dt):
             p[r] += complex(d_re - v_im, d_im + v_re)
             if rn != r:
                 p[rn] += complex(d_re + v_im, v_re - d_im)
-        fft_inplace(p, m.fft_axes, False)
+        fft_inplace(p, m.fft_axes, -1.0)
 
 
 @njit(cache=True, nogil=True)
@@ -131,7 +131,7 @@ def _pads_in_series(m, tw, dt):
         gk = g[kind]
         for i in range(ns):
             gk[i] = complex(tw.force[kind, i], tw.force[3 + kind, i])
-        fft_inplace(gk, m.fft_axes, True)
+        fft_inplace(gk, m.fft_axes, 1.0)
     if tw.pad_dt[0] != dt:
         _pad_coefficients(m, tw, dt)
     pc = tw.pad_coef
@@ -167,7 +167,7 @@ def _pads_in_series(m, tw, dt):
         gk = g[kind]
         for r in range(ns):
             gk[r] = tw.pad[kind, r] + 1j * tw.pad[3 + kind, r]
-        fft_inplace(gk, m.fft_axes, False)
+        fft_inplace(gk, m.fft_axes, -1.0)
         for i in range(ns):
             tw.force[kind, i] = gk[i].real * inv_n
             tw.force[3 + kind, i] = gk[i].imag * inv_n
@@ -327,10 +327,12 @@ def _slot(m, tw, x):
 
 
 @njit(cache=True, nogil=True, fastmath=FAST)
-def set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, history):
+def set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, dt):
     """The left-out modes' deflection at the rail seats from the wheel loads (``tw.wres``) for the
-    next :func:`track_pads`. ``history``: keep the last one (``tw.wres_prev``) for the rate; else
-    (a static evaluation, or the start of a run) both are this one."""
+    next :func:`track_pads`. ``dt`` > 0 (a step): keep the last one (``tw.wres_prev``) for the rate;
+    dt = 0 (a static evaluation, or the start of a run): both are this one. (A float, not a bool flag:
+    Numba compiles a function once per literal bool it is called with.)"""
+    history = dt > 0.0
     ns = m.n_sleepers
     h = m.h_head
     for b in range(6):
@@ -370,7 +372,7 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
         _add_point_load(m, c, sn, 3 * j + 1, fy[w], acc_out)
         _add_point_load(m, c, sn, 3 * j + 2, mx[w] + m.h_head * fy[w], acc_out)
     if dt > 0.0:
-        set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, True)
+        set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, dt)
 
 
 @njit(cache=True, nogil=True)
@@ -383,7 +385,7 @@ def track_accelerations(m, tw, q, qd, wheel_x, wheel_rail, fz, fy, mx, acc_out):
     The pads' series compliance is taken quasi-statically (its relaxation time, about 4e-5 s, is
     below any step the explicit scheme takes; the time loop integrates it).
     """
-    set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, False)
+    set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, 0.0)
     track_pads(m, tw, q, qd, 0.0, acc_out)
     track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, 0.0, acc_out)
 

@@ -46,9 +46,10 @@ def static_state(model: TrackModel, wheel_x, wheel_rail, fz, fy=None, mx=None, w
     wx = np.ascontiguousarray(np.atleast_1d(np.asarray(wheel_x, float)))
     wr = np.ascontiguousarray(np.atleast_1d(np.asarray(wheel_rail)).astype(np.int64))
     z = np.zeros(nw)
-    pz = np.ascontiguousarray(np.broadcast_to(np.asarray(fz, float), (nw,)), dtype=float)
-    py = z.copy() if fy is None else np.ascontiguousarray(np.broadcast_to(np.asarray(fy, float), (nw,)), dtype=float)
-    pm = z.copy() if mx is None else np.ascontiguousarray(np.broadcast_to(np.asarray(mx, float), (nw,)), dtype=float)
+    # writable copies: a read-only array (a broadcast view) would make Numba compile the kernels again for it
+    pz = np.array(np.broadcast_to(np.asarray(fz, float), (nw,)), dtype=float)
+    py = z.copy() if fy is None else np.array(np.broadcast_to(np.asarray(fy, float), (nw,)), dtype=float)
+    pm = z.copy() if mx is None else np.array(np.broadcast_to(np.asarray(mx, float), (nw,)), dtype=float)
     sys = bloch_system(model)
     sol = solve_harmonic(sys, 0.0, [_loads(model, wx, wr, pz, py, pm)])
     q = to_state(model, sys, sol[..., 0])
