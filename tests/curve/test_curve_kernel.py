@@ -178,3 +178,49 @@ def test_the_wheelset_frame_curvature_reaches_the_creepages(right):
                 np.zeros(n))
     expect = geometry.curvature(layout, s_car + sim.vehicle.wheelset_x)
     np.testing.assert_allclose(cl[3:, C_KAPPA], expect, rtol=1e-12)
+
+
+@pytest.mark.parametrize("law", ["she", "polach", "fastsim"])
+def test_two_point_contact_carries_both_points_forces(law):
+    """A wheel pressed against its rail at a lateral offset where the profiles touch at the tread and at the
+    flange (LMA on CHN60, left wheel 9-12 mm toward its rail, yawed as a leading wheelset in a curve): both
+    points get a Hertz normal force and creep forces by the chosen law, and the wheel's force is their sum in
+    the contact frames of docs/theory/contact.md (n = (0, -sigma sin delta, -cos delta), e2 = (0, cos delta,
+    -sigma sin delta)), assembled here from the per-point values."""
+    from flexrail.contact.geometry import F_ANGLE, F_GAP, NFIELDS
+    from flexrail.contact.table import wheel_contact
+    from flexrail.solver.wheel_rail import (
+        NPT, NRES, R_FX, R_FY, R_FZ, R_NORMAL, R_NORMAL_FLANGE, R_NPTS, T_NORMAL, T_TX, T_TY, wheel_rail_forces)
+    from flexrail.vehicle.dummy import NPOSE, P_SPIN, P_VY, P_Y, P_YAW, P_Z
+
+    sim = build_simulation(load_config(overrides=["excitation.irregularity.kind=none", f"contact.creep_model={law}"]))
+    table, cp = sim.table, sim.cp
+    geo = np.zeros((2, NFIELDS))
+    found = None
+    for dy in np.linspace(-0.008, -0.013, 51):  # the left wheel moves toward its rail (-Y)
+        wheel_contact(table, 0, dy, 0.0, -3e-3, geo)
+        if geo[0, F_GAP] < 1e-3 and geo[1, F_GAP] < 1e-3:
+            found = dy
+            break
+    assert found is not None, "no two-point pose in 8-13 mm"
+    pose = np.zeros(NPOSE)
+    pose[P_Y], pose[P_YAW] = found, -3e-3
+    pose[P_Z] = max(geo[0, F_GAP], geo[1, F_GAP]) + 6e-5  # both points pressed in
+    pose[P_VY] = -0.05  # sliding toward the rail: lateral creepage at both points
+    pose[P_SPIN] = cp.speed / sim.vehicle.wheel_radius
+    res, pts = np.zeros(NRES), np.zeros((2, NPT))
+    n = wheel_rail_forces(table, 0, pose, np.zeros(6), np.zeros(4), cp, np.zeros(3), np.zeros(2), 0.0, geo,
+                          np.zeros(4), np.zeros(3), pts, res)
+    assert n == 2 and res[R_NPTS] == 2
+    assert np.all(pts[:, T_NORMAL] > 1e3)  # kN at both points
+    assert np.all(np.abs(pts[:, T_TY]) > 1.0) and np.all(np.abs(pts[:, T_TX]) > 1.0)
+    sigma = -1.0
+    delta = geo[:, F_ANGLE]
+    fy = np.sum(pts[:, T_TY] * np.cos(delta) - sigma * np.sin(delta) * pts[:, T_NORMAL])
+    fz = np.sum(-sigma * np.sin(delta) * pts[:, T_TY] - np.cos(delta) * pts[:, T_NORMAL])
+    assert res[R_FX] == pytest.approx(pts[:, T_TX].sum(), rel=1e-12)
+    assert res[R_FY] == pytest.approx(fy, rel=1e-12)
+    assert res[R_FZ] == pytest.approx(fz, rel=1e-12)
+    assert res[R_NORMAL] == pytest.approx(pts[:, T_NORMAL].sum(), rel=1e-12)
+    assert res[R_NORMAL_FLANGE] == pytest.approx(pts[1, T_NORMAL], rel=1e-12)
+    assert delta[1] > 0.5 > delta[0]  # the flange point is steep (> 29 deg), the tread flat
