@@ -11,6 +11,13 @@ it calls (inlined from another module) does; a stale kernel then runs old physic
 flexrail keeps its Numba cache in ``<cache>/numba/<hash of all flexrail sources>``
 (``$FLEXRAIL_CACHE_DIR`` or ``~/.cache/flexrail``): any source change starts a fresh cache. Old
 folders can be deleted at any time.
+
+flexrail's own kernels are placed there by :class:`flexrail._numba_locator.FlexrailLocator` (through
+Numba's ``NUMBA_CACHE_LOCATOR_CLASSES``): under their path inside the package and stamped with the
+sources' hash, not with their absolute path, so a cache compiled from the same sources anywhere is
+valid here. ``pip install .`` compiles the kernels while it builds the wheel and ships that cache in
+the package (``flexrail/_kernels/<hash>``, setup.py); the first import copies it into the cache
+folder, so the first run does not compile (docs/validation/performance.md).
 """
 
 from __future__ import annotations
@@ -56,8 +63,30 @@ def source_stamp() -> str:
     return h.hexdigest()[:16]
 
 
+LOCATORS = ("flexrail._numba_locator.FlexrailLocator,UserProvidedCacheLocator,InTreeCacheLocator,"
+            "UserWideCacheLocator,IPythonCacheLocator,ZipCacheLocator")  # flexrail's first, then Numba's own
+SHIPPED = "_kernels"  # package folder of the cache compiled at install (setup.py)
+
+
+def install_shipped(stamp: str, target: Path, shipped_root: Path | None = None) -> bool:
+    """Copy the kernel cache shipped in the package for these sources (``flexrail/_kernels/<stamp>``) into
+    ``target`` unless it holds the time loop's index already; True when it copied."""
+    import shutil
+
+    root = Path(__file__).resolve().parent / SHIPPED if shipped_root is None else Path(shipped_root)
+    shipped = root / stamp
+    if not shipped.is_dir() or any((target / "solver" / "kernel").glob("kernel.run_chunk-*.nbi")):
+        return False
+    try:
+        shutil.copytree(shipped, target, dirs_exist_ok=True)
+    except OSError:
+        return False
+    return True
+
+
 def configure() -> None:
-    """Point ``NUMBA_CACHE_DIR`` at a folder keyed by the sources' hash (see module docs)."""
+    """Point Numba's cache at a folder keyed by the sources' hash, with flexrail's locator, and bring in
+    the kernels compiled at install (see module docs). A ``NUMBA_CACHE_DIR`` set by the user wins."""
     if "NUMBA_CACHE_DIR" in os.environ or "numba" in __import__("sys").modules:
         return
     base = os.environ.get("FLEXRAIL_CACHE_DIR")
@@ -67,7 +96,12 @@ def configure() -> None:
     stamp = source_stamp()
     for c in candidates:
         if _writable(c / "numba"):
-            os.environ["NUMBA_CACHE_DIR"] = str(c / "numba" / stamp)
+            folder = c / "numba" / stamp
+            os.environ["NUMBA_CACHE_DIR"] = str(folder)
+            os.environ["FLEXRAIL_NUMBA_DIR"] = str(folder / "flexrail")
+            os.environ["FLEXRAIL_SOURCE_STAMP"] = stamp
+            os.environ.setdefault("NUMBA_CACHE_LOCATOR_CLASSES", LOCATORS)
+            install_shipped(stamp, folder / "flexrail")
             return
     folder = fallback_dir()
     if folder is not None:

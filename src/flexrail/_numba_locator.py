@@ -1,0 +1,51 @@
+"""Where Numba caches flexrail's kernels: a path inside the cache folder that does not depend on where
+flexrail is installed, and the hash of all flexrail sources as the freshness stamp (flexrail._numba_cache).
+
+Numba's own locators key a cache by the source file's absolute folder, so a cache compiled in the build
+folder of a wheel would not be found in site-packages. :class:`FlexrailLocator` files a function of
+``flexrail/solver/kernel.py`` under ``$FLEXRAIL_NUMBA_DIR/solver/kernel/`` and stamps it with
+``$FLEXRAIL_SOURCE_STAMP``; Numba checks the rest (its version, the Python version, the CPU and its
+features, the argument types) as it always does, and compiles again when any differs. Functions outside
+the flexrail package get ``None`` (the next locator of ``NUMBA_CACHE_LOCATOR_CLASSES`` takes them).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from numba.core.caching import _CacheLocator
+
+PACKAGE = Path(__file__).resolve().parent
+
+
+class FlexrailLocator(_CacheLocator):
+    def __init__(self, py_func, parts: tuple[str, ...], root: str, stamp: str):
+        self._lineno = py_func.__code__.co_firstlineno
+        self._cache_path = os.path.join(root, *parts)
+        self._stamp = stamp
+
+    def get_cache_path(self) -> str:
+        return self._cache_path
+
+    def get_source_stamp(self) -> str:
+        return self._stamp
+
+    def get_disambiguator(self) -> str:
+        return str(self._lineno)
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        root, stamp = os.environ.get("FLEXRAIL_NUMBA_DIR"), os.environ.get("FLEXRAIL_SOURCE_STAMP")
+        if not root or not stamp:
+            return None
+        try:
+            parts = Path(py_file).resolve().relative_to(PACKAGE).with_suffix("").parts
+        except (ValueError, OSError):
+            return None
+        self = cls(py_func, parts, root, stamp)
+        try:
+            self.ensure_cache_path()
+        except OSError:
+            return None
+        return self
