@@ -90,9 +90,9 @@ def test_steady_curving_momentum_balance(run_a):
 def test_steady_curving_against_the_linear_bogie(run_a):
     """Wheelset offsets (relative to the rails under them) and angles of attack of both bogies against the linear
     steady-curving reference with the run's a_q (section 4 of docs/theory/curves.md). Tolerances: the reference
-    leaves out the spin creep forces, whose lateral stiffness (f23 d(sin delta)/dy) acts like a second
-    gravitational stiffness, and takes the conicity and k_g from +-1 mm of the real profiles while the leading
-    wheelset runs at 2 mm; the car body's sway leaves +-0.1 mm / +-0.03 mrad in the 4 s means. 12 % on the
+    leaves out the spin creep forces, whose lateral stiffness (f23/r0) d(sin delta_R - sin delta_L)/dy = 0.48 MN/m
+    opposes the gravitational stiffness k_g = 0.58 MN/m (worth 0.05 mrad of angle of attack at 2 mm;
+    docs/validation/curves.md); the car body's sway leaves +-0.1 mm / +-0.03 mrad in the 4 s means. 12 % on the
     offsets, 20 % on the leading angle of attack, 0.07 mrad on the trailing one (a difference of terms ~10x
     larger: the reference gives -0.036 mrad)."""
     spec, ds = run_a
