@@ -95,20 +95,15 @@ def test_start_margin_matches_the_solver():
     assert RUN_START_MARGIN == START_MARGIN
 
 
-def test_run_with_a_layout_is_refused():
-    from flexrail.solver.build import build_simulation
+def test_run_with_a_layout_is_accepted_and_described():
     from flexrail.validate import validate
 
     spec = load_config(overrides=[layout(LEAD, TRANS % 50, CURVE % 600, TRANS % 50, LEAD)])
     report = validate(spec, stability=False)
-    assert not report.ok
-    msg = str(report.errors[0])
-    assert msg.startswith("track.layout: curved track is not yet integrated in the time loop;")
-    assert "2 straight, 2 transition, 1 curve" in msg
-    with pytest.raises(ConfigError, match="curved track is not yet integrated in the time loop"):
-        build_simulation(spec)
-    with pytest.raises(ConfigError, match="curved track is not yet integrated"):
-        report.raise_for_errors()
+    assert report.ok, [str(e) for e in report.errors]
+    check = [c for c in report.checks if c.name == "track layout"][0]
+    assert check.ok and "5 segments (2 straight, 2 transition, 1 curve)" in check.detail
+    assert "curve 2: R = 600 m right" in check.detail
 
 
 def test_straight_run_passes_the_layout_check():

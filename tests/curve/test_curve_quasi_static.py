@@ -20,7 +20,7 @@ def test_balancing_speed_zeroes_the_acceleration():
         assert QS.uncompensated_acceleration(v_lin, 1 / R, phi, exact=False) == pytest.approx(0, abs=1e-12)
         # the two differ by the factor (1 - (h/e)^2)^(-1/4) exactly
         assert v / v_lin == pytest.approx((1 - (h / E) ** 2) ** -0.25, rel=1e-14)
-    assert QS.balancing_speed(7000.0, 0.175, E) * 3.6 == pytest.approx(324.04, abs=0.01)
+    assert QS.balancing_speed(7000.0, 0.175, E) * 3.6 == pytest.approx(324.10, abs=0.01)  # g = 9.81 m/s^2
 
 
 def test_equilibrium_cant_rule_11_8():
@@ -30,8 +30,8 @@ def test_equilibrium_cant_rule_11_8():
         h = QS.equilibrium_cant(V / 3.6, 1 / R, 1.5, g=9.81) * 1e3
         assert h == pytest.approx(11.8 * V ** 2 / R, rel=2e-4)
     # 300 km/h through R = 7000 m with 175 mm cant: a cant excess of 24.0 mm (e = 2 b0 = 1.493 m)
-    # 1.493 x 83.333^2 / (9.80665 x 7000) - 0.175 = 0.151035 - 0.175
-    assert QS.cant_deficiency(300 / 3.6, 1 / 7000, 0.175, E) == pytest.approx(-0.023965, abs=1e-6)
+    # 1.493 x 83.333^2 / (9.81 x 7000) - 0.175 = 0.150984 - 0.175 (g = flexrail.constants.GRAVITY)
+    assert QS.cant_deficiency(300 / 3.6, 1 / 7000, 0.175, E) == pytest.approx(-0.024016, abs=1e-6)
 
 
 def test_linear_and_exact_acceleration_and_the_total_load():

@@ -104,8 +104,8 @@ def test_reference_numbers_for_the_validation_page(params):
     p = params
     v = 300 / 3.6
     a_q = float(QS.uncompensated_acceleration(v, KAPPA, np.arcsin(0.175 / (2 * p.b0))))
-    # exact: 0.99206 cos(0.11749) - 9.80665 x 0.175 / 1.493 = -0.1642 (the linear g h_d / e gives -0.1574)
-    assert a_q == pytest.approx(-0.16425, abs=1e-4)
+    # exact: 0.99206 cos(0.11749) - 9.81 x 0.175 / 1.493 = -0.1646 (the linear g h_d / e gives -0.1578)
+    assert a_q == pytest.approx(-0.16464, abs=1e-4)
     sol = solve_bogie(p, KAPPA, a_q)
     tight = solve_bogie(p, 1 / 600, 0.0)
     lines = [f"R7000 a_q={a_q:.4f} y={sol.y * 1e3} mm psi={sol.psi * 1e3} mrad",
