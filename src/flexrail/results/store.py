@@ -176,7 +176,7 @@ class PartialSink:
         self.n = 0 if resume_rows is None else resume_rows
         self._files = {}
         for name in self.names:
-            f = open(self.folder / f"{name}.bin", "r+b" if resume_rows is not None else "wb")
+            f = open(self.folder / f"{name}.bin", "r+b" if resume_rows is not None else "w+b")  # read back at the end
             f.truncate(self.n * self._row_bytes(name))
             f.seek(0, os.SEEK_END)
             self._files[name] = f
