@@ -24,6 +24,7 @@ def _versions() -> str:
                        "scipy": scipy.__version__, "numba": numba.__version__, "xarray": xr.__version__})
 
 
+DISTANCE_ATTRS = {"units": "m", "long_name": "track position of the front wheelset"}
 VEHICLE_CHANNELS = ("body_displacement", "body_acceleration", "wheelset_displacement", "wheelset_acceleration",
                     "bending_coordinate", "bending_acceleration")
 
@@ -37,10 +38,14 @@ def check_channels(channels) -> None:
     """Refuse unknown names in ``output.channels`` before a run starts."""
     from flexrail.errors import ConfigError
 
+    from flexrail.results.track_channels import CHANNELS as TRACK
+
     known = channel_names()
     bad = [c for c in channels if c not in known]
     if bad:
-        raise ConfigError(f"output.channels: unknown channel(s) {bad}; allowed: {', '.join(known)}")
+        note = (f" ({', '.join(c for c in bad if c in TRACK)}: track quantities, written for every curved layout "
+                "whatever output.channels selects)") if any(c in TRACK for c in bad) else ""
+        raise ConfigError(f"output.channels: unknown channel(s) {bad}{note}; allowed: {', '.join(known)}")
 
 
 class Variable(NamedTuple):
@@ -121,10 +126,21 @@ def dataset_from_variables(variables: dict[str, Variable], time: np.ndarray, n_m
     return ds
 
 
-def build_dataset(record: np.ndarray, time: np.ndarray, n_modes: int, spec, extra_attrs: dict) -> xr.Dataset:
+def build_dataset(record: np.ndarray, time: np.ndarray, n_modes: int, spec, extra_attrs: dict,
+                  distance: np.ndarray | None = None) -> xr.Dataset:
     """Dataset with dims time, wheelset (1-4), side (left, right), ... from the record rows.
 
     Only the variables of ``spec.output.channels`` (empty = all) are kept; their coordinates stay.
+    With ``distance`` (the front wheelset's track position of each row [m]) the ``distance`` coordinate
+    and, on a curved layout, the track quantities of :mod:`flexrail.results.track_channels` are added,
+    as the streamed results carry them (flexrail.results.store).
     """
     variables = record_variables(record, n_modes, spec.output.channels)
-    return dataset_from_variables(variables, time, n_modes, spec, extra_attrs)
+    if distance is None:
+        return dataset_from_variables(variables, time, n_modes, spec, extra_attrs)
+    from flexrail.results.track_channels import TrackChannels
+
+    distance = np.asarray(distance, float)
+    variables.update(TrackChannels(spec).variables(distance))
+    ds = dataset_from_variables(variables, time, n_modes, spec, extra_attrs)
+    return ds.assign_coords(distance=("time", distance, dict(DISTANCE_ATTRS)))

@@ -10,6 +10,9 @@ keeps only the rows after ``solver.settling_time`` and only the variables of ``o
   not grow with the duration.
 
 Both produce exactly the values of :func:`flexrail.results.dataset.build_dataset` on the full record.
+On a curved layout every sink adds the per-wheelset track quantities of
+:mod:`flexrail.results.track_channels` (computed from each kept row's ``distance``) after the record's
+variables, whatever ``output.channels`` selects.
 """
 
 from __future__ import annotations
@@ -22,10 +25,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from flexrail.results.dataset import Variable, dataset_from_variables, record_variables
+from flexrail.results.dataset import DISTANCE_ATTRS, Variable, dataset_from_variables, record_variables
 from flexrail.results.io import ENGINE, _umask
+from flexrail.results.track_channels import TrackChannels
 
-DISTANCE_ATTRS = {"units": "m", "long_name": "track position of the front wheelset"}
 CHUNK_BYTES = 1 << 18  # [B] target size of one HDF5 chunk of a variable (the last chunk is padded)
 
 
@@ -36,7 +39,12 @@ class _Layout:
         self.spec, self.n_modes, self.x_start, self.extra_attrs = spec, n_modes, x_start, extra_attrs
         self.every, self.dt = spec.output.decimation, spec.solver.time_step
         self.channels = spec.output.channels
-        self.empty = record_variables(np.zeros((0, n_fields)), n_modes, self.channels)
+        self.track = TrackChannels(spec)
+        self.empty = self.variables(np.zeros((0, n_fields)), np.zeros(0))
+
+    def variables(self, block: np.ndarray, distance: np.ndarray) -> dict[str, Variable]:
+        """The kept variables of record rows ``block`` whose front wheelset is at ``distance`` [m]."""
+        return {**record_variables(block, self.n_modes, self.channels), **self.track.variables(distance)}
 
     def times(self, row0: int, n: int) -> np.ndarray:
         """Times of record rows row0 ... row0 + n - 1 (as ``(np.arange(rows) + 1) * every * dt``)."""
@@ -50,7 +58,8 @@ class _Layout:
             return None
         if not keep.all():
             block, t = block[keep], t[keep]
-        return t, self.distance(t), record_variables(block, self.n_modes, self.channels)
+        distance = self.distance(t)
+        return t, distance, self.variables(block, distance)
 
     def distance(self, t: np.ndarray) -> np.ndarray:
         return self.x_start + self.spec.solver.speed * t
