@@ -16,16 +16,22 @@ def register(sub: argparse._SubParsersAction) -> None:
         "wheelsets (the configured modes, 2 if none), both with the same irregularity (seed), speed and "
         "track, and the flexible case on an ideal track (paper Fig. 9). Writes rigid.nc, flexible.nc, "
         "ideal.nc, the figures fig09..fig13 (PNG) and summary.csv / summary.md into DIR. Forces in the "
-        "table are in kN, positions in mm; frequencies in Hz.",
+        "table are in kN, positions in mm; frequencies in Hz. On a curved layout (track.layout) the ideal run "
+        "is left out, the default window lies in the first circular part, and the table adds the curving "
+        "values (quasi-static means in each circular part: flange force, Y, Y/Q, sum Y, angle of attack, "
+        "bending coordinates) with the figure curving_outer_wheel.png.",
     )
     add_config_options(parser)
     parser.add_argument("-o", "--output", metavar="DIR", default="compare", help="output folder (default: ./compare)")
     parser.add_argument("--window", nargs=2, type=float, metavar=("X0", "X1"),
                         help="analysis window in metres of track for the time figures and statistics "
-                        "(default: the last 50 m of the steady stage)")
-    parser.add_argument("--wheelset", type=int, default=1, choices=[1, 2, 3, 4], help="wheelset of the figures (default: 1)")
+                        "(default: the last 50 m of the steady stage; on a curve, of the steady stage in the "
+                        "first circular part that holds the whole car)")
+    parser.add_argument("--wheelset", type=int, default=1, choices=[1, 2, 3, 4],
+                        help="wheelset of the figures, the table's wheel rows and curving rows (default: 1)")
     parser.add_argument("--side", choices=["left", "right"], default="left", help="wheel of the figures (default: left)")
-    parser.add_argument("--no-ideal", action="store_true", help="skip the ideal-track run (no Fig. 9)")
+    parser.add_argument("--no-ideal", action="store_true",
+                        help="skip the ideal-track run (no Fig. 9; always skipped on a curved layout)")
     parser.add_argument("--stage-boundary", type=float, metavar="SECONDS",
                         help="start of the steady stage [s] (default: estimated from the axle modal damping)")
     add_logging_options(parser)

@@ -14,7 +14,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="write a self-contained HTML report (parameters, figures, index tables, warnings)",
         description="Write one HTML file with the run parameters, the characteristic frequencies (Hz), "
         "the running-safety indices (Y/Q, dQ/Q, lateral axle force against Prud'homme) and the Sperling "
-        "ride index with their cited limits, the components at fs, 2fs, fb1, fb2, figures (embedded PNG) "
+        "ride index with their cited limits, on a curved layout the curving summary (per circular part and "
+        "wheel: angle of attack, quasi-static Y, Q and flange force, Y/Q, sum Y, wheel unloading against their "
+        "limits, and Y, Q, a_q along the track), the components at fs, 2fs, fb1, fb2, figures (embedded PNG) "
         "and warnings (a limit exceeded, a record too short for the requested resolution).",
     )
     parser.add_argument("results", help="result file (.nc)")

@@ -17,6 +17,8 @@ _NAMES = {
     "sperling_weighting": "comfort",
     "angle_of_attack": "curving", "quasi_static_value": "curving", "sliding_derailment_quotient": "curving",
     "sum_y_ratio": "curving", "wheelset_positions": "curving",
+    "CurvingRow": "curving_summary", "curving_summary": "curving_summary", "quasi_static_means": "curving_summary",
+    "curving_rows": "curving_table",
     "bandpass": "filters", "lowpass": "filters", "sliding_mean": "filters", "sliding_rms": "filters",
     "IndexResult": "indices", "comfort_indices": "indices", "exceeded_warnings": "indices",
     "record_warnings": "indices", "safety_indices": "indices",
@@ -30,6 +32,6 @@ _NAMES = {
 }
 __getattr__, __dir__ = _attach(
     __name__, {k: ("flexrail.config.post" if v == "config.post" else f"flexrail.post.{v}") for k, v in _NAMES.items()},
-    submodules=("accessor", "comfort", "curving", "filters", "indices", "safety", "spectra", "stages", "summary"))
+    submodules=("accessor", "comfort", "curving", "curving_summary", "curving_table", "filters", "indices", "safety", "spectra", "stages", "summary"))
 
 __all__ = sorted(_NAMES)

@@ -22,8 +22,8 @@ class _LazyModule:
         return getattr(importlib.import_module(self._name), attr)
 
 
-comfort, filters, indices, safety, spectra, stages = (_LazyModule(m) for m in (
-    "comfort", "filters", "indices", "safety", "spectra", "stages"))
+comfort, curving_summary, filters, indices, safety, spectra, stages = (_LazyModule(m) for m in (
+    "comfort", "curving_summary", "filters", "indices", "safety", "spectra", "stages"))
 _checks = _LazyModule("_checks")
 
 
@@ -122,3 +122,7 @@ class FlexrailDatasetAccessor:
 
     def warnings(self) -> list[str]:
         return indices.record_warnings(self._ds) + indices.exceeded_warnings(self.indices())
+
+    def curving(self, trim: float | None = None) -> list:
+        """The curving summary of a run on a curved layout (flexrail.post.curving_summary)."""
+        return curving_summary.curving_summary(self._ds, self.limits, trim)

@@ -6,8 +6,11 @@ flexrail.curve.geometry (heading psi_t + turned right, like a body's yaw). The f
 positions; a result file's ``distance`` coordinate is the **front** wheelset's position, and
 :func:`wheelset_positions` gives the others. Definitions and sources: docs/theory/curves.md section 5.
 
-Not yet usable on simulated curves: the time loop does not integrate curves (docs/theory/curves.md); these
-functions are tested on synthetic signals with closed-form answers.
+These functions are tested on synthetic signals with closed-form answers (tests/curve/test_curve_post.py);
+:mod:`flexrail.post.curving_summary` applies them to a simulated run (the report's curving section,
+``flexrail compare``). In a simulated run the bodies have curvilinear coordinates (flexrail.curve.kernel):
+a wheelset's recorded yaw is already its angle of attack (``angle_of_attack`` with ``reference_position``
+equal to ``position``).
 """
 
 from __future__ import annotations

@@ -79,7 +79,12 @@ def summary_table(runs: dict[str, xr.Dataset], freqs: dict[str, float], *, windo
     and ``change_percent`` = (last - first) / |first| * 100 for two runs.
     """
     rows = _quantity_rows(window_runs or runs, wheels, freqs, bandwidth) + _index_rows(runs, limits)
-    names = list(runs)
+    return add_change(rows, list(runs))
+
+
+def add_change(rows: list[dict], names: list[str]) -> list[dict]:
+    """Set ``change_percent`` = (last - first) / |first| * 100 of the run columns ``names`` in every row
+    (NaN unless there are two runs and the first value is finite and non-zero)."""
     for r in rows:
         a, b = r[names[0]], r[names[-1]]
         r["change_percent"] = (b - a) / abs(a) * 100.0 if len(names) == 2 and a and np.isfinite(a) else math.nan

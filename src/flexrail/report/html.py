@@ -1,16 +1,16 @@
 """``flexrail report``: one self-contained HTML page per result file.
 
-Sections (their ``id``): parameters, frequencies, safety, comfort, components, figures, warnings.
+Sections (their ``id``): parameters, frequencies, safety, curving, comfort, components, figures, warnings.
+The curving section (flexrail.report.curving) holds the curving summary of a run on a curved layout and
+says "straight track" otherwise.
 Figures are PNGs embedded as base64 ``data:`` URIs, so the file can be mailed or archived alone.
 """
 
 from __future__ import annotations
 
-import base64
 import html
 import json
 import math
-import tempfile
 from pathlib import Path
 
 import xarray as xr
@@ -20,26 +20,15 @@ from flexrail.post import indices as idx
 from flexrail.post._checks import config_of, limits_of
 from flexrail.post.spectra import component_at
 from flexrail.post.stages import characteristic_frequencies
+from flexrail.report.curving import curving_section
+from flexrail.report.parts import esc as _esc  # noqa: F401  (kept importable from here)
+from flexrail.report.parts import png as _png
+from flexrail.report.parts import table as _table
 
-SECTIONS = ("parameters", "frequencies", "safety", "comfort", "components", "figures", "warnings")
+SECTIONS = ("parameters", "frequencies", "safety", "curving", "comfort", "components", "figures", "warnings")
 CSS = ("body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em}table{border-collapse:collapse;"
        "margin:.5em 0}td,th{border:1px solid #bbb;padding:2px 8px;text-align:left}tr.bad{background:#fdd}"
        "img{max-width:100%}li.warn{color:#a00}")
-
-
-def _esc(v) -> str:
-    if isinstance(v, float):
-        return "-" if not math.isfinite(v) else f"{v:.5g}"
-    return html.escape("-" if v is None else str(v))
-
-
-def _table(header: list[str], rows: list[list], bad: list[bool] | None = None) -> str:
-    head = "".join(f"<th>{_esc(h)}</th>" for h in header)
-    body = []
-    for i, row in enumerate(rows):
-        cls = ' class="bad"' if bad and bad[i] else ""
-        body.append(f"<tr{cls}>" + "".join(f"<td>{_esc(c)}</td>" for c in row) + "</tr>")
-    return f"<table><tr>{head}</tr>{''.join(body)}</table>"
 
 
 def _section(sid: str, title: str, body: str) -> str:
@@ -81,14 +70,6 @@ def _components(ds: xr.Dataset, freqs: dict, lim: PostSpec, wheelset: int = 1) -
     return f"<p>Wheelset {wheelset}; amplitude of the equivalent sine in ±{lim.component_bandwidth:g} Hz.</p>" + _table(head, rows)
 
 
-def _png(draw) -> str:
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "fig.png"
-        draw(str(path))
-        data = base64.b64encode(path.read_bytes()).decode("ascii")
-    return f'<img alt="figure" src="data:image/png;base64,{data}">'
-
-
 def _figures(ds: xr.Dataset) -> str:
     from flexrail.plot.paper import plot_overview
     from flexrail.plot.quick import plot_variable, select
@@ -106,12 +87,14 @@ def build_report(ds: xr.Dataset, *, title: str = "flexrail results", limits: Pos
     lim = limits_of(ds, limits)
     freqs = characteristic_frequencies(ds)
     safety, comfort = idx.safety_indices(ds, lim), idx.comfort_indices(ds, lim)
-    warnings = idx.record_warnings(ds, lim) + idx.exceeded_warnings(safety + comfort)
+    curving_html, curving_warnings = curving_section(ds, lim)
+    warnings = idx.record_warnings(ds, lim) + idx.exceeded_warnings(safety + comfort) + curving_warnings
     warn = "".join(f'<li class="warn">{html.escape(w)}</li>' for w in warnings) or "<li>none</li>"
     parts = [
         _section("parameters", "Run parameters", _parameters(ds)),
         _section("frequencies", "Characteristic frequencies", _table(["name", "frequency [Hz]"], [[k, v] for k, v in freqs.items()])),
         _section("safety", "Running safety indices", _index_table(safety)),
+        _section("curving", "Curving", curving_html),
         _section("comfort", "Ride comfort (Sperling)", _index_table(comfort)),
         _section("components", "Components at the characteristic frequencies", _components(ds, freqs, lim)),
         _section("figures", "Figures", _figures(ds)),

@@ -37,7 +37,6 @@ def channel_names() -> list[str]:
 def check_channels(channels) -> None:
     """Refuse unknown names in ``output.channels`` before a run starts."""
     from flexrail.errors import ConfigError
-
     from flexrail.results.track_channels import CHANNELS as TRACK
 
     known = channel_names()

@@ -25,10 +25,10 @@ CHANNELS = {  # name -> (units, long_name)
     "track_segment": ("1", "index of the track.layout segment under the wheelset"),
     "curvature": ("1/m", "signed curvature of the track under the wheelset, + right-hand"),
     "cant": ("m", "signed cant under the wheelset, + left rail higher"),
-    "cant_deficiency": ("m", "cant deficiency e v^2 kappa / g - h under the wheelset at the run's speed "
-                             "(negative: cant excess)"),
-    "uncompensated_acceleration": ("m/s^2", "uncompensated lateral acceleration in the track plane "
-                                            "v^2 kappa cos(phi_t) - g sin(phi_t) under the wheelset, + right"),
+    "cant_deficiency": ("m", ("cant deficiency e v^2 kappa / g - h under the wheelset at the run's speed "
+                              "(negative: cant excess)")),
+    "uncompensated_acceleration": ("m/s^2", ("uncompensated lateral acceleration in the track plane "
+                                             "v^2 kappa cos(phi_t) - g sin(phi_t) under the wheelset, + right")),
 }
 
 
