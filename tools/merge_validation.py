@@ -22,7 +22,7 @@ ORDER = [("axle-modes.md", "Axle bending modes (issue 2)"), ("contact.md", "Whee
          ("creep_laws.md", "Creep laws: FASTSIM and Polach (issue 13)"),
          ("robustness.md", "Robustness of the inputs (issue 13)"),
          ("stability.md", "Running stability (issue 14)"),
-         ("curves.md", "Curved track: groundwork, not yet in the time loop (issue 15)")]
+         ("curves.md", "Curved track (issue 15)")]
 
 HEADER = """# Validation
 
