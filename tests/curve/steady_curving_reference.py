@@ -42,7 +42,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-G_STD = 9.80665
+G_STD = 9.81  # the model's g (flexrail.constants.GRAVITY), so that Q0 is the simulated static wheel load
 
 
 @dataclass(frozen=True)

@@ -95,15 +95,15 @@ def test_start_margin_matches_the_solver():
     assert RUN_START_MARGIN == START_MARGIN
 
 
-def test_a_layout_is_described_by_the_check():
-    """`flexrail config check` (validate) describes the layout: segments, each curve's radius, cant and a_q."""
+def test_run_with_a_layout_is_accepted_and_described():
     from flexrail.validate import validate
 
     spec = load_config(overrides=[layout(LEAD, TRANS % 50, CURVE % 600, TRANS % 50, LEAD)])
     report = validate(spec, stability=False)
-    assert report.ok, report.errors
-    text = " ".join(c.detail for c in report.checks)
-    assert "2 straight, 2 transition, 1 curve" in text and "R = 600 m" in text
+    assert report.ok, [str(e) for e in report.errors]
+    check = [c for c in report.checks if c.name == "track layout"][0]
+    assert check.ok and "5 segments (2 straight, 2 transition, 1 curve)" in check.detail
+    assert "curve 2: R = 600 m right" in check.detail
 
 
 def test_straight_run_passes_the_layout_check():
