@@ -7,6 +7,7 @@ run compiles (about 40 s).
 """
 
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -19,9 +20,12 @@ from setuptools.command.build_py import build_py
 class BuildPyWithKernels(build_py):
     def run(self):
         super().run()
+        dest = os.path.join(os.path.abspath(self.build_lib), "flexrail")
+        # a build folder kept from an earlier build (pip builds in the source tree) may hold kernels of other
+        # sources: never ship those
+        shutil.rmtree(os.path.join(dest, "_kernels"), ignore_errors=True)
         if getattr(self, "editable_mode", False) or os.environ.get("FLEXRAIL_NO_AOT"):
             return
-        dest = os.path.join(os.path.abspath(self.build_lib), "flexrail")
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory() as tmp:
             env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}

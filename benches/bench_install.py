@@ -2,8 +2,9 @@
 
 Run:  python benches/bench_install.py [--json OUT]
 
-In a temporary folder: a fresh venv, ``pip install <repo>`` (non-editable: setup.py compiles the Numba kernels
-into the wheel, flexrail._aot), then ``flexrail run --set solver.duration=0.2`` twice with an empty
+In a temporary folder: a fresh clone of the repository's committed state (pip builds in the source tree, so
+each case gets its own), a fresh venv, ``pip install <clone>`` (non-editable: setup.py compiles the Numba
+kernels into the wheel, flexrail._aot), then ``flexrail run --set solver.duration=0.2`` twice with an empty
 FLEXRAIL_CACHE_DIR (a user who never ran flexrail), and the same first run with the shipped kernels switched
 off (FLEXRAIL_NO_AOT=1 at install) for the comparison. Reports the install wall time, the first and second
 run wall times and whether the first run printed the compile note. Needs the package index (pip) and
@@ -37,8 +38,10 @@ def case(tmp: Path, aot: bool) -> dict:
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "FLEXRAIL_", "VIRTUAL_ENV"))}
     if not aot:
         env["FLEXRAIL_NO_AOT"] = "1"
+    src = tmp / ("src_aot" if aot else "src_plain")
+    subprocess.run(["git", "clone", "-q", str(REPO), str(src)], check=True)
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
-    install, _ = _timed([str(venv / "bin" / "pip"), "install", "-q", str(REPO)], env, str(tmp))
+    install, _ = _timed([str(venv / "bin" / "pip"), "install", "-q", str(src)], env, str(tmp))
     run_env = dict(env, FLEXRAIL_CACHE_DIR=str(tmp / f"cache_{aot}"))
     cmd = [str(venv / "bin" / "flexrail"), "run", "--set", "solver.duration=0.2", "-o", str(tmp / "r.nc")]
     first, out = _timed(cmd, run_env, str(tmp))

@@ -6,7 +6,9 @@ folder of a wheel would not be found in site-packages. :class:`FlexrailLocator` 
 ``flexrail/solver/kernel.py`` under ``$FLEXRAIL_NUMBA_DIR/solver/kernel/`` and stamps it with
 ``$FLEXRAIL_SOURCE_STAMP``; Numba checks the rest (its version, the Python version, the CPU and its
 features, the argument types) as it always does, and compiles again when any differs. Functions outside
-the flexrail package get ``None`` (the next locator of ``NUMBA_CACHE_LOCATOR_CLASSES`` takes them).
+the flexrail package get ``None`` (the next locator of ``NUMBA_CACHE_LOCATOR_CLASSES`` takes them), and so
+does everything when ``NUMBA_CACHE_DIR`` is not the folder flexrail chose (a user's or a benchmark's own
+cache folder, also in a subprocess that inherited flexrail's variables): Numba's locators then serve it.
 """
 
 from __future__ import annotations
@@ -36,8 +38,10 @@ class FlexrailLocator(_CacheLocator):
 
     @classmethod
     def from_function(cls, py_func, py_file):
+        from numba.core import config
+
         root, stamp = os.environ.get("FLEXRAIL_NUMBA_DIR"), os.environ.get("FLEXRAIL_SOURCE_STAMP")
-        if not root or not stamp:
+        if not root or not stamp or not config.CACHE_DIR or Path(root).parent != Path(config.CACHE_DIR):
             return None
         try:
             parts = Path(py_file).resolve().relative_to(PACKAGE).with_suffix("").parts

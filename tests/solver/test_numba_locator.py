@@ -74,3 +74,19 @@ def test_the_shipped_cache_is_copied_once(tmp_path):
     assert not install_shipped("abc", target, shipped)  # the time loop's index is there: left as it is
     assert (target / "solver" / "kernel" / "kernel.run_chunk-1.py311.nbi").read_bytes() == b"index"
     assert not install_shipped("other", tmp_path / "user2", shipped)  # nothing shipped for other sources
+
+
+def test_a_cache_folder_of_ones_own_wins_over_inherited_variables(tmp_path):
+    """A subprocess that inherits flexrail's variables but sets its own NUMBA_CACHE_DIR (a cold-cache benchmark)
+    gets Numba's locator and that folder, not flexrail's warm cache."""
+    env = {"FLEXRAIL_NUMBA_DIR": str(tmp_path / "warm" / "flexrail"), "FLEXRAIL_SOURCE_STAMP": source_stamp(),
+           "NUMBA_CACHE_LOCATOR_CLASSES": "flexrail._numba_locator.FlexrailLocator,UserProvidedCacheLocator",
+           "NUMBA_CACHE_DIR": str(tmp_path / "own")}
+    out = _python("""
+        import flexrail
+        from flexrail.contact.creep import she_factor
+        she_factor(1.0, 2.0)
+        print(type(she_factor._cache._impl.locator).__name__, she_factor._cache._impl.locator.get_cache_path())
+    """, env)
+    name, path = out.split()
+    assert name == "UserProvidedCacheLocator" and Path(path).is_relative_to(tmp_path / "own")
