@@ -39,4 +39,11 @@ def describe_layout(spec) -> str:
                         "solver.time_step <= 5e-5 s with track.cutoff_frequency_lateral <= 1000 Hz (or <= 2.5e-5 s "
                         "with a finer basis); at time_step = %g s, cutoff %g Hz the run may stop with a near-Nyquist "
                         "diagnosis (docs/theory/curves.md, section 7)", i, R, dt, lat)
+    for i in range(len(layout)):
+        if geometry.KINDS[layout.kind[i]] != "transition":
+            continue
+        dh = (float(layout.cant1[i]) - float(layout.cant0[i])) / float(layout.end[i] - layout.start[i])
+        if dh:  # the roll rate of the track frame jumps by v phi_t' at the ramp's ends (docs/theory/curves.md s. 6)
+            parts.append(f"transition {i}: cant rate {abs(dh) * v * 1e3:.0f} mm/s, roll rate step "
+                         f"{abs(dh) * v / layout.cant_base:.3f} rad/s at its ends")
     return f"{len(kinds)} segments ({what}); " + "; ".join(parts)
