@@ -3,8 +3,8 @@
 The classical linear theory of curving by creep forces (Boocock 1969; Wickens 2003; the curving chapter of
 Iwnicki's Handbook; docs/references.md [Boocock1969], [Wickens2003], [Iwnicki2006]) written out here from
 its assumptions, not from flexrail's code: conical wheels (effective conicity lambda, rolling radii
-r0 +- lambda y), linear Kalker creep (f11 longitudinal, f22 lateral per wheel; no spin, no saturation),
-the lateral gravitational stiffness k_g of the wheelset, a rigid bogie frame on linear primary springs,
+r0 +- lambda y), linear Kalker creep (f11 longitudinal, f22 lateral per wheel; no saturation), the lateral
+gravitational stiffness k_g of the wheelset and the lateral force of the spin creepages (k_sp, below), a rigid bogie frame on linear primary springs,
 the body loads entering only through the uncompensated lateral acceleration a_q, constant wheel loads.
 
 Curvilinear coordinates (docs/theory/curves.md): each body's lateral offset y from the track centre line
@@ -19,10 +19,18 @@ deflections are
 Steady creepages of wheel sigma (-1 left, +1 right), the wheelset yawing at v kappa with the track:
 xi_x = -sigma (b0 kappa + lambda y / r0), xi_y = -psi; forces on the wheel F = -f xi. Equilibrium:
 
-    wheelset lateral:  2 f22 psi_i - k_g y_i - k_y dy_i - m_w a_q = 0
+    wheelset lateral:  2 f22 psi_i - (k_g - k_sp) y_i - k_y dy_i - m_w a_q = 0
     wheelset yaw:     -2 f11 b0 (b0 kappa + lambda y_i / r0) - k_psi dpsi_i = 0
     bogie lateral:     sum_i k_y dy_i - m_b a_q = 0
     bogie yaw:         sum_i (x_i k_y dy_i + k_psi dpsi_i) - k_s (psi_b + kappa x_c) = 0
+
+Spin creep: a wheel of contact angle delta rolling at Omega has the spin creepage xi_sp = -sigma sin(delta) / r0
+(about the rail-ward normal), and Kalker's linear law gives it the lateral force -f23 xi_sp (f23 = G (ab)^1.5 C23).
+Centred, the two wheels' forces cancel; offset by y, delta_R and delta_L differ and the wheelset gets
+(f23 / r0)(sin delta_R - sin delta_L) = +k_sp y, with k_sp = (f23 / r0) d(sin delta_R - sin delta_L)/dy: it acts
+with the offset, against the gravitational stiffness (derived here from the two wheels' spin creepages and
+Kalker's linear law, with flexrail's sign of the spin about the rail-ward normal). The spin moments (f23 xi_y, f33 xi_sp: < 1 % of the yaw terms at these
+offsets) and the curvature's spin kappa cos(delta) (a few N) are left out.
 
 k_y = 2 k_y,box and k_psi = 2 k_x,box d^2 per wheelset (two axle boxes at +-d); m_b the mass the bogie frame
 carries besides its wheelsets (frame + half the car body); k_s the secondary yaw stiffness to a car body that
@@ -32,7 +40,7 @@ Inputs from a flexrail spec (:func:`inputs_from_spec`, used by the kernel integr
 this reference): vehicle.geometry.wheel_radius (r0), half_rolling_circle_distance (b0), half_wheelbase (a),
 half_bogie_distance (lc), vehicle.primary.kx, ky, semi_span (d), vehicle.secondary.kx, semi_span,
 vehicle.carbody/bogie/wheelset masses, and from the contact geometry of contact.* at the centred wheelset:
-lambda (slope of delta_r / 2), k_g (W/2 d(tan delta_R - tan delta_L)/dy) and f11, f22 (Kalker C11, C22 at the
+lambda (slope of delta_r / 2), k_g (W/2 d(tan delta_R - tan delta_L)/dy), k_sp and f11, f22 (Kalker C11, C22 at the
 Hertz patch of the static wheel load: f = G a b C).
 """
 
@@ -56,6 +64,7 @@ class BogieParams:
     k_y: float         # [N/m] primary lateral stiffness per wheelset
     k_psi: float       # [N m/rad] primary yaw stiffness per wheelset
     k_g: float = 0.0   # [N/m] lateral gravitational stiffness per wheelset
+    k_sp: float = 0.0  # [N/m] lateral spin-creep stiffness per wheelset (a force +k_sp y, opposing k_g)
     m_w: float = 0.0   # [kg] wheelset mass
     m_b: float = 0.0   # [kg] mass carried by the frame besides the wheelsets (frame + car body share)
     k_s: float = 0.0   # [N m/rad] secondary yaw stiffness to the car body
@@ -89,9 +98,9 @@ def solve_bogie(p: BogieParams, kappa: float, a_q: float = 0.0) -> BogieSolution
     yb, pb = 4, 5
     for i in range(2):
         iy, ip = 2 * i, 2 * i + 1
-        # lateral: 2 f22 psi - k_g y - k_y (y + kappa x^2/2 - y_b - x psi_b) - m_w a_q = 0
+        # lateral: 2 f22 psi - (k_g - k_sp) y - k_y (y + kappa x^2/2 - y_b - x psi_b) - m_w a_q = 0
         A[iy, ip] += 2 * p.f22
-        A[iy, iy] += -p.k_g - p.k_y
+        A[iy, iy] += -p.k_g + p.k_sp - p.k_y
         A[iy, yb] += p.k_y
         A[iy, pb] += p.k_y * x[i]
         b[iy] = p.k_y * kappa * x[i] ** 2 / 2 + p.m_w * a_q
@@ -125,12 +134,12 @@ def _forces(p: BogieParams, kappa: float, y: np.ndarray, psi: np.ndarray):
     sigma = np.array([-1.0, 1.0])
     xi_x = -sigma[None, :] * (p.b0 * kappa + p.conicity * y[:, None] / p.r0)
     xi_y = -np.repeat(psi[:, None], 2, axis=1)
-    return -p.f11 * xi_x, -p.f22 * xi_y, -p.k_g * y
+    return -p.f11 * xi_x, -p.f22 * xi_y, -(p.k_g - p.k_sp) * y
 
 
 def solve_free_wheelset(p: BogieParams, kappa: float, a_q: float = 0.0) -> tuple[float, float]:
     """(y, psi) of a single wheelset with no suspension (its own mass m_w under a_q)."""
-    A = np.array([[-p.k_g, 2 * p.f22], [-2 * p.f11 * p.b0 * p.conicity / p.r0, 0.0]])
+    A = np.array([[-p.k_g + p.k_sp, 2 * p.f22], [-2 * p.f11 * p.b0 * p.conicity / p.r0, 0.0]])
     b = np.array([p.m_w * a_q, 2 * p.f11 * p.b0 ** 2 * kappa])
     y, psi = np.linalg.solve(A, b)
     return float(y), float(psi)
@@ -192,7 +201,10 @@ def inputs_from_spec(spec, *, secondary_yaw: bool = True) -> BogieParams:
     sa, sb = hertz_semi_axes(pt[k, F_CURV_A], pt[k, F_CURV_B], wheel_load, c.young_modulus, c.poisson_ratio)
     C = kalker_table(sa / sb, c.poisson_ratio)
     gab = c.shear_modulus * sa * sb
+    sin_diff = np.sin(gf["contact_angle_right"].values) - np.sin(gf["contact_angle_left"].values)
+    f23 = c.shear_modulus * (sa * sb) ** 1.5 * C[2]
+    k_sp = float(f23 / g.wheel_radius * np.polyfit(ys, sin_diff, 1)[0])
     k_s = 2 * v.secondary.kx * v.secondary.semi_span ** 2 if secondary_yaw else 0.0
     return BogieParams(r0=g.wheel_radius, b0=g.half_rolling_circle_distance, conicity=lam, a=g.half_wheelbase,
                        f11=gab * C[0], f22=gab * C[1], k_y=2 * v.primary.ky, k_psi=2 * v.primary.kx * v.primary.semi_span ** 2,
-                       k_g=k_g, m_w=m_w, m_b=m_frame + m_car / 2, k_s=k_s, x_c=g.half_bogie_distance)
+                       k_g=k_g, k_sp=k_sp, m_w=m_w, m_b=m_frame + m_car / 2, k_s=k_s, x_c=g.half_bogie_distance)

@@ -89,27 +89,29 @@ def test_steady_curving_momentum_balance(run_a):
 
 def test_steady_curving_against_the_linear_bogie(run_a):
     """Wheelset offsets (relative to the rails under them) and angles of attack of both bogies against the linear
-    steady-curving reference with the run's a_q (section 4 of docs/theory/curves.md). Tolerances: the reference
-    leaves out the spin creep forces, whose lateral stiffness (f23/r0) d(sin delta_R - sin delta_L)/dy = 0.48 MN/m
-    opposes the gravitational stiffness k_g = 0.58 MN/m (worth 0.05 mrad of angle of attack at 2 mm;
-    docs/validation/curves.md); the car body's sway leaves +-0.1 mm / +-0.03 mrad in the 4 s means. 12 % on the
-    offsets, 20 % on the leading angle of attack, 0.07 mrad on the trailing one (a difference of terms ~10x
-    larger: the reference gives -0.036 mrad)."""
+    steady-curving reference with the run's a_q (section 4 of docs/theory/curves.md), each bogie with its own
+    place in the car (x_c = +-l_c for the secondary yaw stiffness to the car body). The reference has the
+    gravitational and the spin-creep lateral stiffness (k_g = 0.58, k_sp = 0.48 MN/m). Tolerances: the car
+    body's sway (std 0.2 mm / 0.06 mrad over the 4 s, about four periods) leaves +-0.1 mm (5 %) and +-0.03 mrad in
+    the means; saturation (SHE law), the flexible track and the spin moments the reference leaves out are below
+    that. 10 % on the offsets and on the leading angle of attack, 0.03 mrad on the trailing one (a difference of
+    terms ten times larger). Measured: within 6 % and 0.008 mrad."""
     spec, ds = run_a
     sel = _steady(ds)
     v = spec.solver.speed
     a_q = float(quasi_static.uncompensated_acceleration(v, 1 / 7000.0, np.arcsin(0.175 / 1.493)))
-    ref = solve_bogie(inputs_from_spec(spec), 1 / 7000.0, a_q)
+    params = inputs_from_spec(spec)
     wd = ds["wheelset_displacement"].values[sel].mean(axis=0)
     rail_y = ds["rail_displacement"].sel(direction="lateral").values[sel].mean(axis=(0, 2))
     y = wd[:, 0] - rail_y
     psi = wd[:, 3]
-    for bogie in (0, 1):
+    for bogie, x_c in ((0, params.x_c), (1, -params.x_c)):
+        ref = solve_bogie(params.with_(x_c=x_c), 1 / 7000.0, a_q)
         lead, trail = 2 * bogie, 2 * bogie + 1
-        assert y[lead] == pytest.approx(ref.y[0], rel=0.12)
-        assert y[trail] == pytest.approx(ref.y[1], rel=0.12)
-        assert psi[lead] == pytest.approx(ref.psi[0], rel=0.20)
-        assert psi[trail] == pytest.approx(ref.psi[1], abs=7e-5)
+        assert y[lead] == pytest.approx(ref.y[0], rel=0.10)
+        assert y[trail] == pytest.approx(ref.y[1], rel=0.10)
+        assert psi[lead] == pytest.approx(ref.psi[0], rel=0.10)
+        assert psi[trail] == pytest.approx(ref.psi[1], abs=3e-5)
     # both leading wheelsets run nose outward (psi < 0 in a right-hand curve) and offset outward (y < 0)
     assert psi[0] < 0 and psi[2] < 0 and np.all(y < 0)
 

@@ -30,22 +30,25 @@ def test_inputs_from_the_preset(params):
     assert p.m_b == 2400 + 33800 / 2 and p.m_w == 1850
     # profile-pair values (LMA on CHN60, 1:40): plausible ranges, not reference values
     assert 0.02 < p.conicity < 0.2 and 5e6 < p.f22 < p.f11 < 2e7 and p.k_g > 0
+    # spin: f23 / r0 x d(sin dR - sin dL)/dy = 19.9 kN m / 0.43 m x 10.34 1/m (docs/validation/curves.md)
+    assert 0 < p.k_sp < p.k_g and p.k_sp == pytest.approx(4.78e5, rel=0.01)
 
 
 def test_free_wheelset_pure_rolling(params):
-    # y = -r0 b0 kappa / lambda exactly (longitudinal creep vanishes); psi = (k_g y + m a_q) / (2 f22)
+    # y = -r0 b0 kappa / lambda exactly (longitudinal creep vanishes); psi = ((k_g - k_sp) y + m a_q) / (2 f22)
     for kappa, a_q in ((KAPPA, 0.0), (1 / 600, 0.0), (KAPPA, 0.4), (-1 / 600, -0.3)):
         y, psi = solve_free_wheelset(params, kappa, a_q)
         y0 = pure_rolling_offset(params, kappa)
         assert y == pytest.approx(y0, rel=1e-12)
-        assert psi == pytest.approx((params.k_g * y0 + params.m_w * a_q) / (2 * params.f22), rel=1e-12)
+        k = params.k_g - params.k_sp
+        assert psi == pytest.approx((k * y0 + params.m_w * a_q) / (2 * params.f22), rel=1e-12)
     # zhong2014: |y0| = 0.43 x 0.7465 / (lambda x 7000) = 0.65 mm
     assert abs(pure_rolling_offset(params, KAPPA)) == pytest.approx(0.43 * 0.7465 / (params.conicity * 7000))
 
 
 @pytest.mark.parametrize("kappa", [KAPPA, 1 / 600, -1 / 2000])
 def test_flexible_bogie_closed_form(params, kappa):
-    p = params.with_(k_g=0.0, m_w=0.0, m_b=0.0, k_s=0.0)
+    p = params.with_(k_g=0.0, k_sp=0.0, m_w=0.0, m_b=0.0, k_s=0.0)
     sol = solve_bogie(p, kappa)
     y, psi, psi_b = flexible_bogie_closed_form(p, kappa)
     # both are exact solutions of the same linear equations: agreement to round-off (cond(A) ~ 1e8)
@@ -57,7 +60,7 @@ def test_flexible_bogie_closed_form(params, kappa):
 def test_rigid_bogie_limit(params):
     # k_y, k_psi -> infinity: the closed form holds up to the relative correction
     # 4 f11 f22 b0 lambda (a^2/k_psi + 1/k_y) / (r0 k_psi) of the flexible solution, ~1e-9 at 1e6 x stiffer
-    p = params.with_(k_g=0.0, k_s=0.0, k_y=params.k_y * 1e6, k_psi=params.k_psi * 1e6)
+    p = params.with_(k_g=0.0, k_sp=0.0, k_s=0.0, k_y=params.k_y * 1e6, k_psi=params.k_psi * 1e6)
     corr = 4 * p.f11 * p.f22 * p.b0 * p.conicity * (p.a ** 2 / p.k_psi + 1 / p.k_y) / (p.r0 * p.k_psi)
     assert corr < 1e-8
     m_total = 2 * p.m_w + p.m_b
@@ -73,7 +76,7 @@ def test_rigid_bogie_limit(params):
 
 def test_soft_bogie_tends_to_free_wheelsets(params):
     # k -> 0 (no inertial load): each wheelset curves on its own, at the pure-rolling offset and radial
-    p = params.with_(k_g=0.0, m_w=0.0, m_b=0.0, k_s=0.0, k_y=1.0, k_psi=1.0)
+    p = params.with_(k_g=0.0, k_sp=0.0, m_w=0.0, m_b=0.0, k_s=0.0, k_y=1.0, k_psi=1.0)
     sol = solve_bogie(p, KAPPA)
     np.testing.assert_allclose(sol.y, pure_rolling_offset(p, KAPPA), rtol=1e-6)
     assert np.max(np.abs(sol.psi)) < 1e-12
