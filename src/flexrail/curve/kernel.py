@@ -81,6 +81,7 @@ def straight_curve_model(n_vehicle: int) -> CurveModel:
 def build_curve_model(layout, vehicle) -> CurveModel:
     """:class:`CurveModel` of a :class:`flexrail.curve.geometry.Layout` for a
     :class:`flexrail.vehicle.model.VehicleModel` (or ``None`` layout: straight track)."""
+    from flexrail.curve.geometry import heading
     from flexrail.vehicle.layout import ROLL, YAW, VehicleLayout
 
     n = vehicle.mass.size
@@ -90,8 +91,7 @@ def build_curve_model(layout, vehicle) -> CurveModel:
     length = np.asarray(layout.end, float) - start
     kappa0 = np.asarray(layout.kappa0, float)
     dkappa = (np.asarray(layout.kappa1, float) - kappa0) / length
-    head_end = kappa0 * length + 0.5 * dkappa * length ** 2
-    head0 = np.concatenate([[0.0], np.cumsum(head_end)[:-1]])
+    head0 = heading(layout, start)
     lat_end = head0 * length + 0.5 * kappa0 * length ** 2 + dkappa * length ** 3 / 6.0
     lat0 = np.concatenate([[0.0], np.cumsum(lat_end)[:-1]])
     cant0 = np.asarray(layout.cant0, float)

@@ -84,7 +84,7 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     # track positions of the wheels, pad forces and foundation accelerations (into at), rail kinematics
     # and irregularity under every wheel (one function with the rest: each compiled function that takes the
     # Model costs its compilation again)
-    x_front = model.x_start + model.contact.speed * t
+    x_front = model.x_start + speed * t
     for w in range(8):
         j = w // 2
         ws.wheel_x[w] = x_front - (veh.wheelset_x[0] - veh.wheelset_x[j])
@@ -119,7 +119,7 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     cv = model.curve
     xs, vs = xv, vv  # the coordinates the suspension sees: x + G, v + dG/dt in a curve (flexrail.curve.kernel)
     if cv.on:
-        s_car = model.x_start + speed * t - veh.wheelset_x[0]
+        s_car = x_front - veh.wheelset_x[0]
         curve_terms(cv, speed, s_car, dt, ws.cl, ws.cl_prev, xv, vv, ws.xg, ws.vg, ws.fv)
         xs, vs = ws.xg, ws.vg
         for w in range(8):  # gauge widening: each rail shifted outward by w / 2
