@@ -128,10 +128,6 @@ def curve_run(ds: xr.Dataset, trim: float | None = None) -> CurveRun:
     return CurveRun(spec, geometry.layout_of(spec), positions, trim)
 
 
-def _en14363(da: xr.DataArray, lim: PostSpec) -> xr.DataArray:
-    return filters.sliding_mean(filters.lowpass(da, lim.force_lowpass, lim.filter_order), lim.sliding_mean_length)
-
-
 def curving_signals(ds: xr.Dataset, limits: PostSpec | None = None) -> xr.Dataset:
     """The time series the summary reduces, over (time, wheelset[, side]): Y, Q, the flange normal force,
     the angle of attack, Y/Q of the sliding means, the sliding-mean lateral axle force sum Y (signed) and
@@ -140,9 +136,12 @@ def curving_signals(ds: xr.Dataset, limits: PostSpec | None = None) -> xr.Datase
     Y, Q = require_var(ds, "wheel_rail_lateral_force"), require_var(ds, "wheel_rail_vertical_force")
     q0 = safety.static_wheel_load(ds)
     y_lp = filters.lowpass(Y, lim.force_lowpass, lim.filter_order)
+    q_lp = filters.lowpass(Q, lim.force_lowpass, lim.filter_order)
+    slide = lim.sliding_mean_length
     out = {"lateral_force": Y, "vertical_force": Q,
-           "derailment_quotient": safety.derailment_quotient(_en14363(Y, lim), _en14363(Q, lim)),
-           "unloading_ratio": safety.wheel_unloading_ratio(filters.lowpass(Q, lim.force_lowpass, lim.filter_order), q0),
+           "derailment_quotient": safety.derailment_quotient(filters.sliding_mean(y_lp, slide),
+                                                             filters.sliding_mean(q_lp, slide)),
+           "unloading_ratio": safety.wheel_unloading_ratio(q_lp, q0),
            "lateral_axle_force": filters.sliding_mean(safety.lateral_axle_force(y_lp), lim.sliding_mean_length),
            "sum_y_ratio": curving.sum_y_ratio(y_lp, 2 * q0, lim.sliding_mean_length, lim.prudhomme_alpha)}
     if "flange_normal_force" in ds:
@@ -163,8 +162,11 @@ def quasi_static_means(ds: xr.Dataset, limits: PostSpec | None = None, trim: flo
                        signals: xr.Dataset | None = None) -> xr.Dataset:
     """Means of :func:`curving_signals` (or ``signals``, any (time, wheelset, ...) variables) over each circular
     part (trimmed), over a new dimension ``curve`` (the segment index); NaN where no sample falls in it."""
-    run = curve_run(ds, trim)
     sig = curving_signals(ds, limits) if signals is None else signals
+    return _quasi_static_means(curve_run(ds, trim), sig)
+
+
+def _quasi_static_means(run: CurveRun, sig: xr.Dataset) -> xr.Dataset:
     parts = []
     for i, _, _ in run.curves:
         mask = run.circle_mask(i)
@@ -196,7 +198,7 @@ def curving_summary(ds: xr.Dataset, limits: PostSpec | None = None, trim: float 
     lim = limits_of(ds, limits)
     run = curve_run(ds, trim)
     sig = curving_signals(ds, lim)
-    means = quasi_static_means(ds, lim, trim, sig)
+    means = _quasi_static_means(run, sig)
     rows: list[CurvingRow] = []
     for i, _, _ in run.curves:
         kappa = float(run.layout.kappa0[i])
