@@ -51,8 +51,8 @@ def run_b():
 
 def _masses(spec):
     v = spec.vehicle
-    body_x = np.concatenate([[0.0], [v.geometry.half_bogie_distance, -v.geometry.half_bogie_distance],
-                             [9.0 + 1.25, 9.0 - 1.25, -9.0 + 1.25, -9.0 - 1.25]])
+    lc, lt = v.geometry.half_bogie_distance, v.geometry.half_wheelbase
+    body_x = np.array([0.0, lc, -lc, lc + lt, lc - lt, -lc + lt, -lc - lt])
     mass = np.array([v.carbody.mass] + [v.bogie.mass] * 2 + [v.wheelset.mass] * 4)
     return body_x, mass
 
