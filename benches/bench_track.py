@@ -23,7 +23,7 @@ from numba import njit
 from flexrail.config import load_config
 from flexrail.track import (new_track_work, build_track, rail_kinematics, residual_flexibility, stable_time_step, static_state,
                             track_accelerations)
-from flexrail.track.kernels import set_wheel_residual, track_pads, track_rails
+from flexrail.track.kernels import track_pads, track_rails
 from flexrail.track.residual import kernel_from_tables
 
 G_HERTZ = 3.86e-8 * 0.43**-0.115
@@ -81,7 +81,7 @@ def simulate(model, tw, q, qd, wx0, wr, zw, zwd, dt, n_steps, wflex, fz_last, am
                 awp[w] = aw[w]
         for w in range(nw):
             wx[w] = wx0[w] + SPEED * t
-        track_pads(model, tw, q, qd, dt if step > 0 else 0.0, acc)
+        track_pads(model, tw, q, qd, wx, wr, SPEED, dt if step > 0 else 0.0, acc)
         rail_kinematics(model, tw, q, qd, wx, wr, kin)
         residual_flexibility(model, wx, wr, res)
         for w in range(nw):

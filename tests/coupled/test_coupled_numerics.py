@@ -14,12 +14,13 @@ from flexrail.solver.simulate import _run, data_of
 def test_second_order_convergence_on_the_coupled_model():
     # Reference: the same run at dt = 6.25e-6 s. Errors of the front wheel's vertical force over
     # the weld-dip passage at dt = 1e-4, 5e-5, 2.5e-5 must fall at least at order 1.3 and be below
-    # 1 % of the peak at dt = 1e-4 [measured: 642, 177, 79 N, order 1.5, 0.8 % of the peak].
-    # Zhai's scheme is second order; the couplings of the rail modes left out of the basis are
-    # first order (the wheel loads' field reaches the pads one step late, with a backward-
-    # difference rate, and the pads' series relaxation is backward Euler, flexrail.track.residual),
-    # and the shear kink over each pad makes a sub-millisecond force transient that converges at
-    # the sampling rate; before them the fitted order was 1.7-2.7.
+    # 1 % of the peak at dt = 1e-4 [measured: 703, 167, 33 N, order 2.2, 0.9 % of the peak].
+    # Zhai's scheme is second order; the wheel loads' field at the pads is built at the wheels'
+    # positions of the step (loads extrapolated, quadratic), the pads' series relaxation is backward
+    # Euler (flexrail.track.residual), and the shear kink over each pad makes a sub-millisecond force
+    # transient that the step samples with two or three points: the largest error is in that
+    # transient. (With the field of the last step's positions and a backward-difference rate the
+    # errors were 642, 177, 79 N, order 1.5.)
     base = (*IDEAL, dip(), "solver.duration=0.16")
     dts = [1e-4, 5e-5, 2.5e-5]
     ref = run(*base, "solver.time_step=6.25e-6", "output.decimation=16")

@@ -18,7 +18,7 @@ from numba import njit
 
 from flexrail.track import build_track, new_track_work, rail_kinematics, static_state
 from flexrail.track.bloch import bloch_system, point_response, solve_harmonic
-from flexrail.track.kernels import set_wheel_residual, track_pads, track_rails
+from flexrail.track.kernels import set_wheel_loads, track_pads, track_rails
 from flexrail.track.model import _assemble, beam_families
 from flexrail.track.residual import kernel_direct, kernel_from_tables, residual_coefficients
 
@@ -89,7 +89,7 @@ def _harmonic_run(model, tw, q, qd, x, load, omega, dt, n, out):
                 qd[i] += (1.0 + psi) * acc[i] * dt - psi * prev[i] * dt
                 prev[i] = acc[i]
         f[0] = load * np.sin(omega * step * dt)
-        track_pads(model, tw, q, qd, dt if step > 0 else 0.0, acc)
+        track_pads(model, tw, q, qd, wx, wr, 0.0, dt if step > 0 else 0.0, acc)
         rail_kinematics(model, tw, q, qd, wx, wr, kin)
         out[step] = kin[0, 0] + model.residual[0] * f[0]
         track_rails(model, tw, q, wx, wr, f, z, z, dt, acc)
@@ -100,7 +100,7 @@ def _receptance_time_domain(model, x, freq, dt=2e-5, periods=40):
     out = np.zeros(n + 1)
     tw = new_track_work(model)
     q, qd = np.zeros(model.n_dof), np.zeros(model.n_dof)
-    set_wheel_residual(model, tw, np.array([x]), np.zeros(1, np.int64), np.zeros(1), np.zeros(1), np.zeros(1), 0.0)
+    set_wheel_loads(model, tw, np.zeros(1), np.zeros(1), np.zeros(1), 0.0)
     _harmonic_run(model, tw, q, qd, x, 1.0, 2 * np.pi * freq, dt, n, out)
     t = np.arange(n + 1) * dt
     keep = t > 0.5 * t[-1]  # after the start transient (track damping ratio > 0.1 at these frequencies)
@@ -146,3 +146,93 @@ def test_coupling_tables_match_the_direct_sum(track_spec, models):
     table = kernel_from_tables(model, d)
     for f in range(3):
         assert np.max(np.abs(table[f] - direct[f])) < 5e-3 * direct[f, 0]
+
+
+@njit(cache=True)
+def _rolling_wheels(model, tw, q, qd, wx0, speed, load, mass, g_hertz, dt, n, out):
+    """Wheels (unsprung ``mass``, constant downward ``load``, Hertz spring ``P = (dz / g)^1.5`` in series
+    with the rail's point residual) rolling on rail 0 at ``speed``, the track stepped as in a run:
+    ``track_pads`` with the step (the pads' series relaxation and the wheel loads' field at the pads
+    extrapolated to this step), the contact, ``track_rails``; Zhai's scheme (psi = phi = 1/2)."""
+    nw = wx0.size
+    acc, prev = np.zeros(q.size), np.zeros(q.size)
+    aw, awp = np.zeros(nw), np.zeros(nw)
+    zw, zwd = np.zeros(nw), np.zeros(nw)
+    wr = np.zeros(nw, dtype=np.int64)
+    wx, fz, zero = wx0.copy(), np.full(nw, load), np.zeros(nw)
+    kin = np.zeros((nw, 6))
+    r0 = model.residual[0]
+    for step in range(n + 1):
+        if step > 0:
+            psi = 0.0 if step == 1 else 0.5
+            for i in range(q.size):
+                q[i] += qd[i] * dt + (0.5 + psi) * acc[i] * dt * dt - psi * prev[i] * dt * dt
+                qd[i] += (1.0 + psi) * acc[i] * dt - psi * prev[i] * dt
+                prev[i] = acc[i]
+            for w in range(nw):
+                zw[w] += zwd[w] * dt + (0.5 + psi) * aw[w] * dt * dt - psi * awp[w] * dt * dt
+                zwd[w] += (1.0 + psi) * aw[w] * dt - psi * awp[w] * dt
+                awp[w] = aw[w]
+        for w in range(nw):
+            wx[w] = wx0[w] + speed * step * dt
+        track_pads(model, tw, q, qd, wx, wr, speed, dt if step > 0 else 0.0, acc)
+        rail_kinematics(model, tw, q, qd, wx, wr, kin)
+        for w in range(nw):
+            if step == 0:  # the wheel where the static contact force is the load
+                zw[w] = kin[w, 0] + g_hertz * load ** (2.0 / 3.0) + r0 * load
+            delta = zw[w] - kin[w, 0]
+            p = fz[w]
+            for _ in range(40):  # Newton on P = ((delta - r0 P) / g)^1.5
+                d = delta - r0 * p
+                if d <= 0.0:
+                    p = 0.5 * p
+                    continue
+                f = (d / g_hertz) ** 1.5 - p
+                step_p = f / (-1.5 * r0 * d ** 0.5 / g_hertz ** 1.5 - 1.0)
+                p -= step_p
+                if abs(step_p) < 1e-10 * load:
+                    break
+            fz[w] = p
+            aw[w] = (load - p) / mass
+        track_rails(model, tw, q, wx, wr, fz, zero, zero, dt if step > 0 else 0.0, acc)
+        if step > 0:
+            for w in range(nw):
+                out[step - 1, w] = fz[w]
+
+
+def _line(force, dt, freq):
+    """Amplitude of the component at ``freq`` over a whole number of its periods at the end of the record."""
+    per = 1.0 / (freq * dt)
+    n = int(np.floor(force.size / per) * per)
+    x = force[-n:] - force[-n:].mean()
+    return 2.0 / n * abs(np.sum(x * np.exp(-2j * np.pi * freq * dt * np.arange(n))))
+
+
+def test_sleeper_passing_lines_converge_in_the_time_step(models):
+    """Two wheels of a bogie (2.5 m apart, 65 kN, 925 kg, Hertz) roll over the discretely supported
+    track at 300 km/h, stepped as in a run. The fs and 2fs lines of the front wheel's force at
+    dt = 1e-4 and 5e-5 s against dt = 2.5e-5 s (converged: the differences fall with dt). The wheel
+    loads' field at the pads is built at the wheels' positions of the step with the mean slope over the
+    step, so the kink of the field over each pad enters where it falls; before (the field of the last
+    step's positions, extrapolated, with a backward-difference rate) the fs line was 1.7 % high at
+    1e-4 s and converged at first order. Bounds: 0.5 % (fs) and 1 % (2fs) at 1e-4 s, and the error
+    at 5e-5 s at most half of that at 1e-4 s (plus 0.02 % of round-off and record length) [measured: +0.009 % and
+    +0.19 % at 1e-4 s, +0.003 % and +0.03 % at 5e-5 s]."""
+    model = models[1000.0]
+    speed, load, fs = 300.0 / 3.6, 6.5e4, 300.0 / 3.6 / 0.6
+    wx0 = np.array([7.5, 5.0])
+    lines = {}
+    for dt in (1e-4, 5e-5, 2.5e-5):
+        n = int(round(0.4 / dt))
+        out = np.zeros((n, 2))
+        tw = new_track_work(model)
+        q = static_state(model, wx0, [0, 0], [load, load], work=tw)
+        _rolling_wheels(model, tw, q, np.zeros(model.n_dof), wx0, speed, load, 925.0, 3.86e-8 * 0.43**-0.115, dt, n,
+                        out)
+        f = out[int(round(0.15 / dt)):, 0]
+        lines[dt] = np.array([_line(f, dt, k * fs) for k in (1, 2)])
+    ref = lines[2.5e-5]
+    err1, err2 = np.abs(lines[1e-4] / ref - 1), np.abs(lines[5e-5] / ref - 1)
+    assert ref[0] > 300.0  # the line is there: several hundred N at 65 kN
+    assert err1[0] < 5e-3 and err1[1] < 1e-2, (lines, err1)
+    assert np.all(err2 <= 0.5 * err1 + 2e-4), (lines, err1, err2)

@@ -89,7 +89,7 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
         j = w // 2
         ws.wheel_x[w] = x_front - (veh.wheelset_x[0] - veh.wheelset_x[j])
         ws.wheel_rail[w] = w % 2
-    track_pads(track, tw, xt, vt, dt, at)
+    track_pads(track, tw, xt, vt, ws.wheel_x, ws.wheel_rail, speed, dt, at)
     rail_kinematics(track, tw, xt, vt, ws.wheel_x, ws.wheel_rail, ws.rk)
     # the rail modes left out of the basis respond quasi-statically: their deflection under the pads
     # is in rail_kinematics; under the other wheels of the same rail it is a constant flexibility of

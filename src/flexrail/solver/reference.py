@@ -115,8 +115,8 @@ def accelerations_numpy(ref: ReferenceModel, t: float, xv, vv, xt, vt, elongatio
     fz, fy, mx = np.zeros(8), np.zeros(8), np.zeros(8)
     geo, kal, creep, res, irr8 = np.zeros((2, 11)), np.zeros(4), np.zeros(3), np.zeros(NRES), np.zeros(8)
     pts = np.zeros((2, NPT))
-    pad = pad_forces_reference(track_model, xt, vt, wr, track["loads"], track["loads_before"], track["loads_before2"],
-                               track["pad"], dt, t=ref.element_matrix)
+    pad = pad_forces_reference(track_model, xt, vt, wx, wr, track["loads"][1:], track["loads_before"][1:],
+                               track["loads_before2"][1:], track["pad"], speed, dt, t=ref.element_matrix)
     rk_all = rail_kinematics_with_residual(track_model, xt, vt, wx, wr, pad)
     _, lz, ly, lm = track["loads"]
     h = track_model.h_head

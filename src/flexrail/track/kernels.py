@@ -25,20 +25,20 @@ import math
 from numba import njit
 
 from flexrail.track.fft import fft_inplace
-from flexrail.track.residual import FAST, wheel_weights
+from flexrail.track.residual import FAST, wheel_slope, wheel_weights
 
-# rate of the wheel loads' left-out field at the pads: the second-order backward difference at the
-# last step, (3 d_n - 4 d_n-1 + d_n-2) / (2 dt) = (1.5 (d_n - d_n-1) - 0.5 (d_n-1 - d_n-2)) / dt
-RATE_A, RATE_B = 1.5, 0.5
+# the wheel loads at this step, before the contact has given them, from the last three steps
+# P0, P1, P2 (newest first): P = A0 P0 + A1 P1 + A2 P2 and dP/dt = (B0 P0 + B1 P1 + B2 P2) / dt,
+# the quadratic through them, extrapolated (its value and its slope at this step)
+EXTRAP_A = (3.0, -3.0, 1.0)
+EXTRAP_B = (2.5, -4.0, 1.5)
 
 
 @njit(cache=True, nogil=True, fastmath=FAST)
-def _seat_kinematics(m, tw, q, qd, dt):
+def _seat_kinematics(m, tw, q, qd):
     """Rail quantities at every rail seat: ``tw.seat[b, i] = w_b(x_i) + 1j * w_b_dot(x_i)``: the
-    modes plus the left-out modes' deflection under the wheel loads of the last steps (``tw.wres``,
-    ``wres_prev``, ``wres_prev2``): extrapolated linearly to this step, with the rate of the last step
-    by the second-order backward difference (it holds both the wheels' motion and their loads'
-    change); static evaluations (dt = 0) take the last as it is, without rate."""
+    modes plus the left-out modes' deflection under the wheel loads (``tw.wres``) and its rate
+    (``tw.wrate``, :func:`wheel_field`)."""
     ns = m.n_sleepers
     for b in range(6):
         p = tw.seat[b]
@@ -55,21 +55,17 @@ def _seat_kinematics(m, tw, q, qd, dt):
             # Hermitian spectra of displacement (a, b) and velocity (ad, bd), packed as disp + i vel
             p[m.fold_pos[n]] += h * complex(a + bd, ad - bb)
             p[m.fold_neg[n]] += h * complex(a - bd, ad + bb)
-        wr, wp, wq = tw.wres[b], tw.wres_prev[b], tw.wres_prev2[b]
-        ext = 1.0 if dt > 0.0 else 0.0
-        inv = 0.5 / dt if dt > 0.0 else 0.0
+        wr, wv = tw.wres[b], tw.wrate[b]
         for r in range(ns // 2 + 1):
             rn = ns - r if r > 0 else 0
             a, an = wr[r], wr[rn]
-            da, dan = a - wp[r], an - wp[rn]
-            db, dbn = wp[r] - wq[r], wp[rn] - wq[rn]
-            ra, ran = RATE_A * da - RATE_B * db, RATE_A * dan - RATE_B * dbn
-            # Hermitian parts of the one-sided displacement (extrapolated) and rate spectra (real
-            # fields), packed as displacement + i rate like the modes
-            d_re = 0.5 * (a.real + an.real + ext * (da.real + dan.real))
-            d_im = 0.5 * (a.imag - an.imag + ext * (da.imag - dan.imag))
-            v_re = inv * (ra.real + ran.real)
-            v_im = inv * (ra.imag - ran.imag)
+            va, van = wv[r], wv[rn]
+            # Hermitian parts of the one-sided displacement and rate spectra (real fields), packed as
+            # displacement + i rate like the modes
+            d_re = 0.5 * (a.real + an.real)
+            d_im = 0.5 * (a.imag - an.imag)
+            v_re = 0.5 * (va.real + van.real)
+            v_im = 0.5 * (va.imag - van.imag)
             p[r] += complex(d_re - v_im, d_im + v_re)
             if rn != r:
                 p[rn] += complex(d_re + v_im, v_re - d_im)
@@ -296,16 +292,18 @@ def wrap(m, x):
 
 
 @njit(cache=True, nogil=True)
-def track_pads(m, tw, q, qd, dt, acc_out):
+def track_pads(m, tw, q, qd, wheel_x, wheel_rail, speed, dt, acc_out):
     """First half of the track's accelerations: rail seat kinematics, pad forces (with the
     left-out modes in series) and the foundation's accelerations into ``acc_out``.
 
     Call before :func:`rail_kinematics` (which reads the pad forces) and :func:`track_rails` for the
-    same state. dt is the step since the last call (the pads' series relaxation and the wheels'
-    motion over it); dt = 0 is a static evaluation: a pure function of ``q, qd`` and of the wheel
-    loads last set (:func:`set_wheel_residual`).
+    same state. ``wheel_x``, ``wheel_rail``: the wheels' positions now and rails; ``speed`` their speed
+    along x [m/s]; dt is the step since the last call (the pads' series relaxation, the wheel loads'
+    extrapolation); dt = 0 is a static evaluation: a pure function of ``q, qd``, the wheel positions
+    and the wheel loads last set (:func:`set_wheel_loads`).
     """
-    _seat_kinematics(m, tw, q, qd, dt)
+    wheel_field(m, tw, wheel_x, wheel_rail, speed, dt)
+    _seat_kinematics(m, tw, q, qd)
     _pad_elements(m, tw, q, qd)
     _pads_in_series(m, tw, dt)
     _foundation(m, tw, q, qd, acc_out)
@@ -321,40 +319,76 @@ def _slot(m, tw, x):
     k = tw.slot_next[0]
     tw.slot_next[0] = (k + 1) % tw.slot_x.size
     wheel_weights(m, x, tw.u[k])
+    tw.du_x[k] = math.nan
     _wheel_trig(m, tw.trig[k, 0], tw.trig[k, 1], x)
     tw.slot_x[k] = x
     return k
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
-def set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, dt):
-    """The left-out modes' deflection at the rail seats from the wheel loads (``tw.wres``) for the
-    next :func:`track_pads`. ``dt`` > 0 (a step): keep the last one (``tw.wres_prev``) for the rate;
-    dt = 0 (a static evaluation, or the start of a run): both are this one. (A float, not a bool flag:
-    Numba compiles a function once per literal bool it is called with.)"""
-    history = dt > 0.0
-    ns = m.n_sleepers
+@njit(cache=True, nogil=True)
+def set_wheel_loads(m, tw, fz, fy, mx, dt):
+    """Record the wheel loads of this step (``tw.wload``) for the left-out field at the pads of the
+    next steps (:func:`wheel_field`). ``dt`` > 0 (a step): they become the newest of the last three;
+    dt = 0 (a static evaluation, or the start of a run): all three. (A float, not a bool flag: Numba
+    compiles a function once per literal bool it is called with.)"""
+    if fz.size > tw.wload.shape[1]:
+        raise ValueError("set_wheel_loads: more wheels than the track work keeps (flexrail.track.model.N_WHEEL)")
     h = m.h_head
-    for b in range(6):
-        for r in range(ns):
-            if history:
-                tw.wres_prev2[b, r] = tw.wres_prev[b, r]
-                tw.wres_prev[b, r] = tw.wres[b, r]
-            tw.wres[b, r] = 0.0
-    for w in range(wheel_x.size):
-        b = 3 * wheel_rail[w]
-        u = tw.u[_slot(m, tw, wrap(m, wheel_x[w]))]
+    levels = tw.wload.shape[0]
+    for w in range(fz.size):
         for f in range(3):
             load = fz[w] if f == 0 else (fy[w] if f == 1 else mx[w] + h * fy[w])
-            uf = u[f]
-            wr = tw.wres[b + f]
+            if dt > 0.0:
+                for lv in range(levels - 1, 0, -1):
+                    tw.wload[lv, w, f] = tw.wload[lv - 1, w, f]
+                tw.wload[0, w, f] = load
+            else:
+                for lv in range(levels):
+                    tw.wload[lv, w, f] = load
+
+
+@njit(cache=True, nogil=True, fastmath=FAST)
+def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
+    """The left-out modes' deflection at the rail seats under the wheel loads at this step
+    (``tw.wres``) and its rate (``tw.wrate``), for :func:`track_pads`.
+
+    The wheels are where they are now (``wheel_x``): the couplings ``u_r(x)`` and their slope along x
+    are exact functions of the position, so the kink of the field when a wheel passes over a pad falls
+    where it is, and its slope is the mean over the step (:func:`~flexrail.track.residual.wheel_slope`),
+    so a kink inside a step counts in proportion. The loads are not known yet (the contact comes after the pads); they are extrapolated
+    from the last three steps (``EXTRAP_A``, ``EXTRAP_B``). The rate is ``speed du/dx P + u dP/dt``.
+    dt = 0 (a static evaluation): the last loads as they are, without rate.
+    """
+    ns = m.n_sleepers
+    a0, a1, a2 = EXTRAP_A
+    inv = 1.0 / dt if dt > 0.0 else 0.0
+    b0, b1, b2 = EXTRAP_B[0] * inv, EXTRAP_B[1] * inv, EXTRAP_B[2] * inv
+    vel = speed if dt > 0.0 else 0.0
+    wl = tw.wload
+    if wheel_x.size > wl.shape[1]:
+        raise ValueError("wheel_field: more wheels than the track work keeps (flexrail.track.model.N_WHEEL)")
+    for b in range(6):
+        for r in range(ns):
+            tw.wres[b, r] = 0.0
+            tw.wrate[b, r] = 0.0
+    for w in range(wheel_x.size):
+        b = 3 * wheel_rail[w]
+        x = wrap(m, wheel_x[w])
+        k = _slot(m, tw, x)
+        if tw.du_x[k] != x:
+            wheel_slope(m, x, 0.5 * vel * dt, tw.du[k])
+            tw.du_x[k] = x
+        u, du = tw.u[k], tw.du[k]
+        for f in range(3):
+            load = a0 * wl[0, w, f] + a1 * wl[1, w, f] + a2 * wl[2, w, f]
+            rate = b0 * wl[0, w, f] + b1 * wl[1, w, f] + b2 * wl[2, w, f]
+            kin = vel * load
+            uf, df = u[f], du[f]
+            wr, wv = tw.wres[b + f], tw.wrate[b + f]
             for r in range(ns):
-                wr[r] += complex(uf[r].real * load, -uf[r].imag * load)
-    if not history:
-        for b in range(6):
-            for r in range(ns):
-                tw.wres_prev[b, r] = tw.wres[b, r]
-                tw.wres_prev2[b, r] = tw.wres[b, r]
+                ur, ui = uf[r].real, -uf[r].imag
+                wr[r] += complex(ur * load, ui * load)
+                wv[r] += complex(ur * rate + df[r].real * kin, ui * rate - df[r].imag * kin)
 
 
 @njit(cache=True, nogil=True)
@@ -362,7 +396,7 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
     """Second half: the rail modes' accelerations under the pad forces and the wheel loads (fz
     downward, fy to the right, both at the top of the head, mx about X at the head reference point;
     rail modal mass 1, so ``acc`` of a mode is its generalised force minus ``omega_n^2 q``). With
-    dt > 0 the loads also become the wheel residual of the next step (:func:`set_wheel_residual`)."""
+    dt > 0 the loads are also recorded for the next steps' field at the pads (:func:`set_wheel_loads`)."""
     _rail_modal_accelerations(m, tw, q, acc_out)
     for w in range(wheel_x.size):
         k = _slot(m, tw, wrap(m, wheel_x[w]))
@@ -372,21 +406,21 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
         _add_point_load(m, c, sn, 3 * j + 1, fy[w], acc_out)
         _add_point_load(m, c, sn, 3 * j + 2, mx[w] + m.h_head * fy[w], acc_out)
     if dt > 0.0:
-        set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, dt)
+        set_wheel_loads(m, tw, fz, fy, mx, dt)
 
 
 @njit(cache=True, nogil=True)
 def track_accelerations(m, tw, q, qd, wheel_x, wheel_rail, fz, fy, mx, acc_out):
     """Static-evaluation accelerations ``acc_out`` (n_dof) of the track under wheel loads at fixed
-    positions: :func:`set_wheel_residual`, :func:`track_pads` and :func:`track_rails` with dt = 0.
+    positions: :func:`set_wheel_loads`, :func:`track_pads` and :func:`track_rails` with dt = 0.
 
     wheel_x (nw,) absolute positions [m] (wrapped here), wheel_rail (nw,) int 0 left / 1 right,
     fz (nw,) [N] downward, fy (nw,) [N] to the right, mx (nw,) [N m] (see :func:`track_rails`).
     The pads' series compliance is taken quasi-statically (its relaxation time, about 4e-5 s, is
     below any step the explicit scheme takes; the time loop integrates it).
     """
-    set_wheel_residual(m, tw, wheel_x, wheel_rail, fz, fy, mx, 0.0)
-    track_pads(m, tw, q, qd, 0.0, acc_out)
+    set_wheel_loads(m, tw, fz, fy, mx, 0.0)
+    track_pads(m, tw, q, qd, wheel_x, wheel_rail, 0.0, 0.0, acc_out)
     track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, 0.0, acc_out)
 
 

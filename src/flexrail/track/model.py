@@ -34,6 +34,8 @@ from flexrail.track.residual import residual_coefficients, residual_tables
 
 N_BEAM = 6
 N_SLOT = 4  # wheel positions whose couplings are kept within a step (the 4 wheelsets)
+N_WHEEL = 2 * N_SLOT  # wheels whose loads the track keeps for the left-out field at the pads
+N_LOAD_HISTORY = 3  # steps of wheel loads kept (kernels.wheel_field: quadratic extrapolation)
 FAMILY_NAMES = ("vertical", "lateral", "torsion")
 
 
@@ -97,11 +99,13 @@ class TrackWork(NamedTuple):
     trig: np.ndarray   # (N_SLOT, 2, n_max+1) float64: cos, sin(k_n x) at the slots' positions
     pad: np.ndarray    # (6, Ns) complex128: DFT of the pad element forces (state: relaxed in series, residual.py)
     rail: np.ndarray   # (6, Ns) complex128: DFT of the pad forces on each rail beam
-    wres: np.ndarray   # (6, Ns) complex128: left-out deflection at the seats from the last wheel loads (one-sided spectrum)
-    wres_prev: np.ndarray  # (6, Ns) complex128: the same from the loads of the step before
-    wres_prev2: np.ndarray  # (6, Ns) complex128: and of the step before that
+    wres: np.ndarray   # (6, Ns) complex128: left-out deflection at the seats from the wheel loads, this step (one-sided spectrum)
+    wrate: np.ndarray  # (6, Ns) complex128: its rate (the wheels' motion and their loads' change)
+    wload: np.ndarray  # (N_LOAD_HISTORY, N_WHEEL, 3): wheel loads fz, fy, mx + h_head fy of the last steps, newest first (state)
     u: np.ndarray      # (N_SLOT, 3, Ns) complex128: wheel-pad couplings at the last N_SLOT positions
+    du: np.ndarray     # (N_SLOT, 3, Ns) complex128: their mean slope along x over the step [1/m] (residual.wheel_slope)
     slot_x: np.ndarray  # (N_SLOT,) the positions they are for (NaN: empty)
+    du_x: np.ndarray   # (N_SLOT,) the position du is for (NaN: none)
     slot_next: np.ndarray  # (1,) int64: the slot to overwrite next
     pad_coef: np.ndarray  # (Ns, 10) the pads' series coefficients for the step pad_dt (kernels._pad_coefficients)
     pad_dt: np.ndarray    # (1,) the step they are for (NaN: none)
@@ -113,8 +117,9 @@ def new_track_work(model: "TrackModel") -> TrackWork:
     c = np.complex128
     return TrackWork(np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns)), np.zeros((3, ns), dtype=c),
                      np.zeros((N_SLOT, 2, model.n_max + 1)), np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns), dtype=c),
-                     np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns), dtype=c),
-                     np.zeros((N_SLOT, 3, ns), dtype=c), np.full(N_SLOT, np.nan), np.zeros(1, dtype=np.int64),
+                     np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns), dtype=c),
+                     np.zeros((N_LOAD_HISTORY, N_WHEEL, 3)), np.zeros((N_SLOT, 3, ns), dtype=c),
+                     np.zeros((N_SLOT, 3, ns), dtype=c), np.full(N_SLOT, np.nan), np.full(N_SLOT, np.nan), np.zeros(1, dtype=np.int64),
                      np.zeros((ns, 10)), np.full(1, np.nan))
 
 

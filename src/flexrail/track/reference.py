@@ -114,16 +114,26 @@ def seat_deflection(model: TrackModel, wheel_x, wheel_rail, fz, fy, mx) -> np.nd
     return d
 
 
-def seat_residual(model: TrackModel, wheel_rail, loads, loads_prev, loads_prev2, dt: float) -> tuple:
-    """(d, d_dot) (6, Ns) at the seats for this step from the wheel loads of the last three steps
-    (each (wheel_x, fz, fy, mx)): linear extrapolation of the last two, and the second-order backward
-    difference at the last step for the rate (dt = 0: the last, without rate)."""
-    d2 = seat_deflection(model, loads[0], wheel_rail, *loads[1:])
+def seat_residual(model: TrackModel, wheel_x, wheel_rail, loads, loads_prev, loads_prev2, speed: float,
+                  dt: float) -> tuple:
+    """(d, d_dot) (6, Ns) at the seats for this step, the wheels at ``wheel_x`` moving at ``speed``,
+    from the wheel loads of the last three steps (each (fz, fy, mx), newest first): the quadratic
+    through them extrapolated to this step, its value and slope; the position rate is the secant of
+    the field over ``wheel_x -+ speed dt / 2`` (dt = 0: the last loads, without rate)."""
     if dt <= 0:
-        return d2, np.zeros_like(d2)
-    d1 = seat_deflection(model, loads_prev[0], wheel_rail, *loads_prev[1:])
-    d0 = seat_deflection(model, loads_prev2[0], wheel_rail, *loads_prev2[1:])
-    return 2 * d2 - d1, (3 * d2 - 4 * d1 + d0) / (2 * dt)
+        return seat_deflection(model, wheel_x, wheel_rail, *loads), np.zeros((6, model.n_sleepers))
+    p0, p1, p2 = (np.array(v, dtype=float) for v in (loads, loads_prev, loads_prev2))  # (3, nw) each
+    load = 3.0 * p0 - 3.0 * p1 + p2
+    rate = (2.5 * p0 - 4.0 * p1 + 1.5 * p2) / dt
+    d = seat_deflection(model, wheel_x, wheel_rail, *load)
+    dd = seat_deflection(model, wheel_x, wheel_rail, *rate)
+    half = 0.5 * speed * dt
+    if half > 0:
+        x = np.asarray(wheel_x, dtype=float)
+        ahead = seat_deflection(model, x + half, wheel_rail, *load)
+        behind = seat_deflection(model, x - half, wheel_rail, *load)
+        dd = dd + speed * (ahead - behind) / (2 * half)
+    return d, dd
 
 
 def pads_in_series(model: TrackModel, f0: np.ndarray, pad_prev: np.ndarray, dt: float) -> np.ndarray:
@@ -146,15 +156,15 @@ def pads_in_series(model: TrackModel, f0: np.ndarray, pad_prev: np.ndarray, dt: 
     return np.fft.ifft(out, axis=1).real
 
 
-def pad_forces_reference(model, q, qd, wheel_rail, last_loads, loads_before=None, loads_before2=None, pad_prev=None,
-                         dt=0.0, t=None):
+def pad_forces_reference(model, q, qd, wheel_x, wheel_rail, last_loads, loads_before=None, loads_before2=None,
+                         pad_prev=None, speed=0.0, dt=0.0, t=None):
     """Pad element forces (6, Ns) with the left-out modes in series (dense): the deflection at the
-    seats of the wheel loads of the last three steps ``last_loads``, ``loads_before``,
-    ``loads_before2`` = (wheel_x, fz, fy, mx), the pads' backward-Euler relaxation from ``pad_prev``
-    (dt = 0: static)."""
+    seats of the wheels at ``wheel_x`` from the wheel loads of the last three steps ``last_loads``,
+    ``loads_before``, ``loads_before2`` = (fz, fy, mx) (:func:`seat_residual`), the pads'
+    backward-Euler relaxation from ``pad_prev`` (dt = 0: static)."""
     ns, n_el = model.n_sleepers, model.el_stiffness.size
     t = element_matrix(model) if t is None else t
-    d, dd = seat_residual(model, wheel_rail, last_loads, loads_before, loads_before2, dt)
+    d, dd = seat_residual(model, wheel_x, wheel_rail, last_loads, loads_before, loads_before2, speed, dt)
     f0 = np.zeros((6, ns))
     for row, kb in _pad_rows(model):
         sel = np.arange(ns) * n_el + row
@@ -183,7 +193,7 @@ def accelerations_from_pads(model, q, qd, pad, wheel_x, wheel_rail, fz, fy, mx, 
 def accelerations_with_residual(model, q, qd, wheel_x, wheel_rail, fz, fy, mx):
     """Static-evaluation accelerations (dense; the kernel's ``track_accelerations``) and the pad forces."""
     t = element_matrix(model)
-    pad = pad_forces_reference(model, q, qd, wheel_rail, (wheel_x, fz, fy, mx), t=t)
+    pad = pad_forces_reference(model, q, qd, wheel_x, wheel_rail, (fz, fy, mx), t=t)
     return accelerations_from_pads(model, q, qd, pad, wheel_x, wheel_rail, fz, fy, mx, t=t), pad
 
 

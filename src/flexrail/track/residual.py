@@ -138,6 +138,48 @@ def wheel_weights(m, x, u):
             uf[r] = m.unit_roots[(r * p) & mask] * (h0[r] + a * (h1[r] - h0[r]))
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _bay_point(m, x):
+    """(bay p, table interval j, fraction a) of a position x in [0, L)."""
+    p = int(x / m.spacing)
+    if p >= m.n_sleepers:
+        p = m.n_sleepers - 1
+    t = (x - p * m.spacing) / m.spacing * N_XI
+    j = int(t)
+    if j >= N_XI:
+        j = N_XI - 1
+    return p, j, t - j
+
+
+@njit(cache=True, nogil=True, fastmath=FAST)
+def wheel_slope(m, x, half, du):
+    """``du[f, r]``: the mean slope along x of ``u_r`` over ``[x - half, x + half]`` [1/m] (the secant;
+    the field's kink over a pad then enters a step in proportion to the part of the step after it);
+    ``half`` = 0 (a wheel that does not move, or a static evaluation): zero, the rate it multiplies is
+    zero."""
+    ns = m.n_sleepers
+    h = m.res_bay
+    mask = ns - 1  # Ns is a power of two (flexrail.track.model.ring_sleepers)
+    if half <= 0.0:
+        for f in range(3):
+            for r in range(ns):
+                du[f, r] = 0.0
+        return
+    xa, xb = x - half, x + half
+    xa = xa % m.ring_length
+    xb = xb % m.ring_length
+    pa, ja, aa = _bay_point(m, xa)
+    pb, jb, ab = _bay_point(m, xb)
+    inv = 0.5 / half
+    for f in range(3):
+        ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
+        df = du[f]
+        for r in range(ns):
+            ub = m.unit_roots[(r * pb) & mask] * (hb0[r] + ab * (hb1[r] - hb0[r]))
+            ua = m.unit_roots[(r * pa) & mask] * (ha0[r] + aa * (ha1[r] - ha0[r]))
+            df[r] = (ub - ua) * inv
+
+
 @njit(cache=True, nogil=True)
 def residual_flexibility(m, wheel_x, wheel_rail, out):
     """``out[w] = [r_vertical, r_lateral_head, r_torsion]``: the point residual of a wheel's own

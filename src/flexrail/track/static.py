@@ -34,7 +34,7 @@ def static_state(model: TrackModel, wheel_x, wheel_rail, fz, fy=None, mx=None, w
     exactly on the ring (Bloch), then corrected by fixed-point steps with the kernel's residual
     accelerations (each step cuts the error by the pads' compliance ratio, a few per cent) until
     they are below ``tol`` times the first. ``work``: a TrackWork to leave in this state (its
-    wheel residual set from the loads, :func:`flexrail.track.kernels.set_wheel_residual`). The
+    wheel loads recorded, :func:`flexrail.track.kernels.set_wheel_loads`). The
     deflection under each wheel's own load is not part of ``q``: add
     ``residual_flexibility(...)[w, 0] * fz`` (flexrail.track.residual) if the contact uses it.
     """
