@@ -269,19 +269,56 @@ def _add_point_load(m, c, sn, b, force, acc):
         acc[o + nb + n] += s[n] * sn[n] * force
 
 
-@njit(cache=True, nogil=True, fastmath=True)
-def _point_value(m, c, sn, b, q):
-    """Deflection (or twist) of beam ``b`` at the point of ``c, sn`` (cos, sin) for coordinates ``q``."""
+@njit(cache=True, nogil=True, fastmath=FAST)
+def _point_values(m, c, sn, b, q, qd):
+    """(value, rate) of beam ``b`` at the point of ``c, sn`` (cos, sin): its deflection (or twist) for
+    coordinates ``q`` and for ``qd``. Four partial sums each, added in a fixed order (the dot products
+    are latency-bound with one; the result does not depend on the arrays' alignment)."""
     o = m.beam_offset[b]
     nb = m.beam_n[b]
     s = m.shape[b]
-    val_c = 0.0
-    for n in range(nb + 1):
-        val_c += s[n] * c[n] * q[o + n]
-    val_s = 0.0
-    for n in range(1, nb + 1):
-        val_s += s[n] * sn[n] * q[o + nb + n]
-    return val_c + val_s
+    v0 = s[0] * q[o]
+    r0 = s[0] * qd[o]
+    v1 = v2 = v3 = 0.0
+    r1 = r2 = r3 = 0.0
+    n = 1
+    while n + 3 <= nb:
+        w0, w1, w2, w3 = s[n] * c[n], s[n + 1] * c[n + 1], s[n + 2] * c[n + 2], s[n + 3] * c[n + 3]
+        z0, z1, z2, z3 = s[n] * sn[n], s[n + 1] * sn[n + 1], s[n + 2] * sn[n + 2], s[n + 3] * sn[n + 3]
+        i, k = o + n, o + nb + n
+        v0 += w0 * q[i] + z0 * q[k]
+        v1 += w1 * q[i + 1] + z1 * q[k + 1]
+        v2 += w2 * q[i + 2] + z2 * q[k + 2]
+        v3 += w3 * q[i + 3] + z3 * q[k + 3]
+        r0 += w0 * qd[i] + z0 * qd[k]
+        r1 += w1 * qd[i + 1] + z1 * qd[k + 1]
+        r2 += w2 * qd[i + 2] + z2 * qd[k + 2]
+        r3 += w3 * qd[i + 3] + z3 * qd[k + 3]
+        n += 4
+    while n <= nb:
+        w0, z0 = s[n] * c[n], s[n] * sn[n]
+        v0 += w0 * q[o + n] + z0 * q[o + nb + n]
+        r0 += w0 * qd[o + n] + z0 * qd[o + nb + n]
+        n += 1
+    return (v0 + v1) + (v2 + v3), (r0 + r1) + (r2 + r3)
+
+
+@njit(cache=True, nogil=True, fastmath=FAST)
+def _residue_value(g, u):
+    """``Re sum_r g_r u_r`` (the pads' left-out field at a wheel), with four partial sums."""
+    ns = g.size
+    a0 = a1 = a2 = a3 = 0.0
+    r = 0
+    while r + 3 < ns:
+        a0 += g[r].real * u[r].real - g[r].imag * u[r].imag
+        a1 += g[r + 1].real * u[r + 1].real - g[r + 1].imag * u[r + 1].imag
+        a2 += g[r + 2].real * u[r + 2].real - g[r + 2].imag * u[r + 2].imag
+        a3 += g[r + 3].real * u[r + 3].real - g[r + 3].imag * u[r + 3].imag
+        r += 4
+    while r < ns:
+        a0 += g[r].real * u[r].real - g[r].imag * u[r].imag
+        r += 1
+    return (a0 + a1) + (a2 + a3)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -365,13 +402,14 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
     b0, b1, b2 = EXTRAP_B[0] * inv, EXTRAP_B[1] * inv, EXTRAP_B[2] * inv
     vel = speed if dt > 0.0 else 0.0
     wl = tw.wload
-    if wheel_x.size > wl.shape[1]:
+    nw = wheel_x.size
+    if nw > wl.shape[1]:
         raise ValueError("wheel_field: more wheels than the track work keeps (flexrail.track.model.N_WHEEL)")
     for b in range(6):
         for r in range(ns):
             tw.wres[b, r] = 0.0
             tw.wrate[b, r] = 0.0
-    for w in range(wheel_x.size):
+    for w in range(nw):
         b = 3 * wheel_rail[w]
         x = wrap(m, wheel_x[w])
         k = _slot(m, tw, x)
@@ -386,9 +424,12 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
             uf, df = u[f], du[f]
             wr, wv = tw.wres[b + f], tw.wrate[b + f]
             for r in range(ns):
-                ur, ui = uf[r].real, -uf[r].imag
-                wr[r] += complex(ur * load, ui * load)
-                wv[r] += complex(ur * rate + df[r].real * kin, ui * rate - df[r].imag * kin)
+                # conj(u) load and conj(u) rate + conj(du) v load, in real arithmetic (a float times a
+                # complex would be a complex product)
+                ur, ui = uf[r].real, uf[r].imag
+                dr, di = df[r].real, df[r].imag
+                wr[r] += complex(ur * load, -ui * load)
+                wv[r] += complex(ur * rate + dr * kin, -(ui * rate + di * kin))
 
 
 @njit(cache=True, nogil=True)
@@ -435,28 +476,18 @@ def rail_kinematics(m, tw, q, qd, wheel_x, wheel_rail, out):
     (:func:`~flexrail.track.residual.residual_flexibility`, solved in series with the contact) and
     under the other wheels (a constant of the vehicle), and the rate of the left-out deflection.
     """
-    ns = m.n_sleepers
     for w in range(wheel_x.size):
         k = _slot(m, tw, wrap(m, wheel_x[w]))
         c, sn = tw.trig[k, 0], tw.trig[k, 1]
         j = wheel_rail[w]
-        th = _point_value(m, c, sn, 3 * j + 2, q)
-        thd = _point_value(m, c, sn, 3 * j + 2, qd)
-        zr = _point_value(m, c, sn, 3 * j, q)
-        yr = _point_value(m, c, sn, 3 * j + 1, q)
+        zr, zrd = _point_values(m, c, sn, 3 * j, q, qd)
+        yr, yrd = _point_values(m, c, sn, 3 * j + 1, q, qd)
+        th, thd = _point_values(m, c, sn, 3 * j + 2, q, qd)
         u = tw.u[k]
-        rz = 0.0
-        ry = 0.0
-        rt = 0.0
-        gv, gl, gt = tw.rail[3 * j], tw.rail[3 * j + 1], tw.rail[3 * j + 2]
-        for r in range(ns):
-            rz += gv[r].real * u[0, r].real - gv[r].imag * u[0, r].imag
-            ry += gl[r].real * u[1, r].real - gl[r].imag * u[1, r].imag
-            rt += gt[r].real * u[2, r].real - gt[r].imag * u[2, r].imag
-        th += rt
-        out[w, 0] = zr + rz
-        out[w, 1] = _point_value(m, c, sn, 3 * j, qd)
-        out[w, 2] = yr + ry + m.h_head * th
-        out[w, 3] = _point_value(m, c, sn, 3 * j + 1, qd) + m.h_head * thd
+        th += _residue_value(tw.rail[3 * j + 2], u[2])
+        out[w, 0] = zr + _residue_value(tw.rail[3 * j], u[0])
+        out[w, 1] = zrd
+        out[w, 2] = yr + _residue_value(tw.rail[3 * j + 1], u[1]) + m.h_head * th
+        out[w, 3] = yrd + m.h_head * thd
         out[w, 4] = th
         out[w, 5] = thd

@@ -135,7 +135,10 @@ def wheel_weights(m, x, u):
         h0, h1 = h[f, j], h[f, j + 1]
         uf = u[f]
         for r in range(ns):
-            uf[r] = m.unit_roots[(r * p) & mask] * (h0[r] + a * (h1[r] - h0[r]))
+            e = m.unit_roots[(r * p) & mask]
+            hr = h0[r].real + a * (h1[r].real - h0[r].real)
+            hi = h0[r].imag + a * (h1[r].imag - h0[r].imag)
+            uf[r] = complex(e.real * hr - e.imag * hi, e.real * hi + e.imag * hr)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -171,6 +174,18 @@ def wheel_slope(m, x, half, du):
     pa, ja, aa = _bay_point(m, xa)
     pb, jb, ab = _bay_point(m, xb)
     inv = 0.5 / half
+    if pa == pb:  # one bay (nearly always: a step moves a wheel by a few mm): one rotation by the bay's roots
+        for f in range(3):
+            ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
+            df = du[f]
+            for r in range(ns):
+                e = m.unit_roots[(r * pa) & mask]
+                dre = ((hb0[r].real + ab * (hb1[r].real - hb0[r].real))
+                       - (ha0[r].real + aa * (ha1[r].real - ha0[r].real))) * inv
+                dim = ((hb0[r].imag + ab * (hb1[r].imag - hb0[r].imag))
+                       - (ha0[r].imag + aa * (ha1[r].imag - ha0[r].imag))) * inv
+                df[r] = complex(e.real * dre - e.imag * dim, e.real * dim + e.imag * dre)
+        return
     for f in range(3):
         ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
         df = du[f]
