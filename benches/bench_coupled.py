@@ -1,6 +1,6 @@
 """Benchmark of the coupled time loop (issue 6): real-time factor and speed-up over NumPy.
 
-Run:  python benches/bench_coupled.py [--duration 2.0] [--json OUT] [--skip-sweep] [--skip-compile]
+Run:  python benches/bench_coupled.py [--duration 2.0] [--json OUT] [--skip-sweep] [--skip-compile] [--skip-accuracy]
 
 Reports, in one process on one core:
 * the real-time factor RTF = wall seconds per simulated second of the compiled loop for the
@@ -11,6 +11,11 @@ Reports, in one process on one core:
   (flexrail.solver.reference) and the speed ratio against the kernel;
 * the model sizes and the dt-convergence of the wheel-rail forces: the largest difference of the
   front wheels' vertical and lateral forces between dt and dt/4, relative to the largest force;
+* the accuracy of the default, the fine preset and rigid wheelsets (issue 12): the sleeper-passing
+  lines fs and 2fs of the vertical wheel-rail force on the ideal track (the mean amplitude over the
+  eight wheels, 0.3-1.0 s) against a converged run of the same vehicle (a 4 kHz / 3.5 kHz rail basis
+  at dt = 2.5e-5 s), and the standard deviation of the front wheelset's lateral forces on the random
+  track (0.5-1.5 s) against the same model at dt/10;
 * end to end (issue 12), each in a fresh subprocess of ``flexrail run``: the marginal RTF (wall
   seconds per simulated second between 0.5 s and 4.5 s runs, so start-up and set-up cancel), the
   start-up and set-up time of a 0.5 s run, and the peak RSS of both runs (os.wait4);
@@ -45,12 +50,14 @@ from flexrail.solver.simulate import _run, data_of
 from flexrail.solver.stability import check_time_step
 
 
+CONVERGED = ["track.cutoff_frequency=4000", "track.cutoff_frequency_lateral=3500", "solver.time_step=2.5e-5"]
+FORCES = 'output.channels=["wheel_rail_vertical_force","wheel_rail_lateral_force"]'
 CURVE = ["axle.n_modes=2", 'track.layout=[{kind="straight",length=30.0},{kind="transition",length=300.0},'
          '{kind="curve",length=5000.0,radius=7000.0,direction="right",cant=0.175}]']
 
 
-def loop_rtf(overrides: list[str]) -> tuple[float, dict]:
-    spec = flexrail.load_config(overrides=overrides)
+def loop_rtf(overrides: list[str], preset: str = "zhong2014") -> tuple[float, dict]:
+    spec = flexrail.load_config(preset=preset, overrides=overrides)
     sim = build_simulation(spec)
     bound = check_time_step(sim)
     st, ws, _ = initial_state(sim)
@@ -86,6 +93,43 @@ def dt_convergence(overrides: list[str], duration: float = 0.6) -> dict:
         q = runs[1e-4]["wheel_rail_vertical_force"].isel(wheelset=0).values
         out[name] = float(np.max(np.abs(a - b)) / np.max(np.abs(q)))
     return out
+
+
+def _line(x: np.ndarray, dt: float, freq: float) -> float:
+    """Amplitude of the component at ``freq`` over a whole number of its periods at the end of ``x``."""
+    n = int(np.floor(x.size * freq * dt) / (freq * dt))
+    y = x[-n:] - x[-n:].mean()
+    return float(2.0 / n * abs(np.sum(y * np.exp(-2j * np.pi * freq * dt * np.arange(n)))))
+
+
+def _simulate(preset: str, overrides: list[str]):
+    return flexrail.simulate(flexrail.load_config(preset=preset, overrides=[FORCES, "output.decimation=1", *overrides]))
+
+
+def _lines(ds, spec) -> np.ndarray:
+    fs = spec.solver.speed / spec.track.sleeper.spacing
+    q = ds.wheel_rail_vertical_force.sel(time=slice(0.3, None)).values.reshape(ds.time.sel(time=slice(0.3, None)).size, -1)
+    dt = spec.solver.time_step
+    return np.array([np.mean([_line(q[:, w], dt, k * fs) for w in range(q.shape[1])]) for k in (1, 2)])
+
+
+def accuracy(preset: str, overrides: list[str]) -> dict:
+    """Sleeper-passing lines against a converged run, lateral-force std against dt/10 (see the module doc)."""
+    spec = flexrail.load_config(preset=preset, overrides=overrides)
+    dt = spec.solver.time_step
+    ideal = ["excitation.irregularity.kind=none", "solver.duration=1.0"]
+    mine = _lines(_simulate(preset, [*overrides, *ideal]), spec)
+    ref_spec = flexrail.load_config(overrides=[*overrides, *CONVERGED])
+    ref = _lines(_simulate("zhong2014", [*overrides, *ideal, *CONVERGED]), ref_spec)
+    rand = ["solver.duration=1.5"]
+    std = []
+    for step in (dt, dt / 10):
+        ds = _simulate(preset, [*overrides, *rand, f"solver.time_step={step}"])
+        y = ds.wheel_rail_lateral_force.isel(wheelset=0).sel(time=slice(0.5, None))
+        std.append(float(np.mean([y.isel(side=k).std() for k in (0, 1)])))
+    return {"fs_N": mine[0], "fs_converged_N": ref[0], "fs_error": mine[0] / ref[0] - 1,
+            "2fs_N": mine[1], "2fs_converged_N": ref[1], "2fs_error": mine[1] / ref[1] - 1,
+            "lateral_std_N": std[0], "lateral_std_dt10_N": std[1], "lateral_std_error": std[0] / std[1] - 1}
 
 
 def cli_run(duration: float, env_extra: dict | None = None) -> dict:
@@ -154,6 +198,7 @@ def main() -> None:
     parser.add_argument("--skip-loop", action="store_true", help="skip the in-process loop and NumPy timings")
     parser.add_argument("--skip-compile", action="store_true", help="skip the cold-cache compile measurement (~1 min)")
     parser.add_argument("--skip-sweep", action="store_true", help="skip the Monte Carlo throughput (~2-4 min)")
+    parser.add_argument("--skip-accuracy", action="store_true", help="skip the accuracy runs (~2 min)")
     args = parser.parse_args()
     results = {}
     if not args.skip_compile:
@@ -169,19 +214,32 @@ def main() -> None:
         return
     base = [f"solver.duration={args.duration}"]
     loop_rtf(["solver.duration=0.05"])  # compile / load the Numba cache
-    for label, extra in (("flexible", ["axle.n_modes=2"]), ("rigid", ["axle.n_modes=0"]), ("curve", CURVE)):
-        rtf, sizes = loop_rtf(base + extra)
-        step_numpy = numpy_step_cost(base + extra) if label != "curve" else float("nan")  # NumPy: straight only
+    cases = (("flexible", "zhong2014", ["axle.n_modes=2"]), ("fine", "zhong2014_fine", ["axle.n_modes=2"]),
+             ("rigid", "zhong2014", ["axle.n_modes=0"]), ("curve", "zhong2014", CURVE))
+    for label, preset, extra in cases:
+        rtf, sizes = loop_rtf(base + extra, preset)
+        step_numpy = numpy_step_cost(base + extra) if label in ("flexible", "rigid") else float("nan")
         rtf_numpy = step_numpy / sizes["dt_s"]
         results[label] = {"rtf": rtf, "us_per_step": rtf * sizes["dt_s"] * 1e6, "numpy_rtf": rtf_numpy,
                           "speedup_over_numpy": rtf_numpy / rtf, **sizes}
     results["dt_convergence_flexible"] = dt_convergence(["axle.n_modes=2"])
+    if not args.skip_accuracy:
+        for label, preset, extra in cases[:3]:
+            results[label]["accuracy"] = accuracy(preset, extra)
     print("| case | RTF (wall s / sim s) | us per step | NumPy RTF | speed-up | vehicle DOF | track DOF | dt | stable dt |")
     print("|---|---|---|---|---|---|---|---|---|")
-    for label in ("flexible", "rigid", "curve"):
+    for label, _, _ in cases:
         r = results[label]
         print(f"| {label} | {r['rtf']:.3f} | {r['us_per_step']:.1f} | {r['numpy_rtf']:.0f} | {r['speedup_over_numpy']:.0f}x "
               f"| {r['vehicle_dof']} | {r['track_dof']} | {r['dt_s']:g} | {r['stable_dt_s']:.3g} |")
+    if not args.skip_accuracy:
+        print("| case | fs line [N] (converged) | error | 2fs line [N] (converged) | error | lateral std [N] (dt/10) | error |")
+        print("|---|---|---|---|---|---|---|")
+        for label, _, _ in cases[:3]:
+            a = results[label]["accuracy"]
+            print(f"| {label} | {a['fs_N']:.1f} ({a['fs_converged_N']:.1f}) | {100 * a['fs_error']:+.2f} % "
+                  f"| {a['2fs_N']:.1f} ({a['2fs_converged_N']:.1f}) | {100 * a['2fs_error']:+.2f} % "
+                  f"| {a['lateral_std_N']:.1f} ({a['lateral_std_dt10_N']:.1f}) | {100 * a['lateral_std_error']:+.2f} % |")
     conv = results["dt_convergence_flexible"]
     print(f"dt = 1e-4 vs 2.5e-5 s (0.6 s random irregularity): max |dQ| / max Q = {conv['wheel_rail_vertical_force']:.4f}, "
           f"max |dY| / max Q = {conv['wheel_rail_lateral_force']:.4f}")
