@@ -2,6 +2,7 @@
 
     python benches/bench_track.py timing        # us per track step, 200 m vs 2 km cost per simulated second
     python benches/bench_track.py convergence   # wheel-rail force vs cut-off frequency, ring length
+    python benches/bench_track.py steps         # sleeper-passing lines vs time step (default and 1 kHz bases)
     python benches/bench_track.py all
 
 The loops here integrate the track with Zhai's scheme (psi = phi = 1/2) inside one Numba function,
@@ -222,6 +223,24 @@ def convergence(spec):
           f"{np.abs(f1 - f2).max():.2f} N, force range {np.ptp(f2[5000:]):.1f} N")
 
 
+def time_steps(spec):
+    """fs and 2fs lines of the ideal track against the time step, for the default basis and a 1 kHz basis, each
+    against its own dt -> 0 (the finest step's value; the differences fall at second order)."""
+    fs = SPEED / spec.sleeper.spacing
+    print("cut-off vert/lat [Hz] | dt [s] | fs [N] | 2fs [N] | fs vs finest | 2fs vs finest")
+    for (cut_v, cut_l), dts in (((2500.0, 1500.0), (1e-4, 5e-5, 2.5e-5, 1.25e-5)),
+                                ((1000.0, 1000.0), (1.6e-4, 1.25e-4, 1e-4, 5e-5, 2.5e-5, 1.25e-5))):
+        model = build_track(spec.model_copy(update={"cutoff_frequency": cut_v, "cutoff_frequency_lateral": cut_l}))
+        rows = []
+        for dt in dts:
+            f, _ = run(model, dt, 0.6)
+            rows.append((dt, [_amplitude(f[int(0.2 / dt):], dt, k * fs) for k in (1, 2)]))
+        ref = rows[-1][1]
+        for dt, a in rows:
+            print(f"{cut_v:6.0f}/{cut_l:6.0f} | {dt:.3g} | {a[0]:8.2f} | {a[1]:8.2f} | {100 * (a[0] / ref[0] - 1):+6.2f}% "
+                  f"| {100 * (a[1] / ref[1] - 1):+6.2f}%", flush=True)
+
+
 if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "all"
     track_spec = load_config(preset="zhong2014").track
@@ -229,3 +248,5 @@ if __name__ == "__main__":
         bench_timing(track_spec)
     if what in ("convergence", "all"):
         convergence(track_spec)
+    if what in ("steps", "all"):
+        time_steps(track_spec)
