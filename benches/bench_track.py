@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from flexrail.config import load_config
+from flexrail.solver.integrators import zhai_predict
 from flexrail.track import (new_track_work, build_track, rail_kinematics, residual_flexibility, stable_time_step, static_state,
                             track_accelerations)
 from flexrail.track.kernels import track_pads, track_rails
@@ -72,14 +73,10 @@ def simulate(model, tw, q, qd, wx0, wr, zw, zwd, dt, n_steps, wflex, fz_last, am
         t = step * dt
         if step > 0:
             psi = 0.0 if step == 1 else 0.5
-            for i in range(n):
-                q[i] += qd[i] * dt + (0.5 + psi) * acc[i] * dt * dt - psi * prev[i] * dt * dt
-                qd[i] += (1.0 + psi) * acc[i] * dt - psi * prev[i] * dt
-                prev[i] = acc[i]
-            for w in range(nw):
-                zw[w] += zwd[w] * dt + (0.5 + psi) * aw[w] * dt * dt - psi * awp[w] * dt * dt
-                zwd[w] += (1.0 + psi) * aw[w] * dt - psi * awp[w] * dt
-                awp[w] = aw[w]
+            zhai_predict(q, qd, acc, prev, dt, psi, psi)
+            zhai_predict(zw, zwd, aw, awp, dt, psi, psi)
+            prev[:] = acc
+            awp[:] = aw
         for w in range(nw):
             wx[w] = wx0[w] + SPEED * t
         track_pads(model, tw, q, qd, wx, wr, SPEED, dt if step > 0 else 0.0, acc)

@@ -12,6 +12,16 @@ from flexrail.track import rail_kinematics, track_accelerations
 
 
 @njit(cache=True)
+def zhai_step(x, v, a, a_prev, dt, psi):
+    """One step of Zhai's scheme (psi = phi) in place: x and v from the accelerations a (now) and
+    a_prev (the step before), then a_prev = a."""
+    for i in range(x.size):
+        x[i] += v[i] * dt + (0.5 + psi) * a[i] * dt * dt - psi * a_prev[i] * dt * dt
+        v[i] += (1.0 + psi) * a[i] * dt - psi * a_prev[i] * dt
+        a_prev[i] = a[i]
+
+
+@njit(cache=True)
 def run_zhai(model, tw, q, qd, wheel_x0, wheel_rail, speed, dt, n_steps, load, wheel_mass, hertz_g,
              zw, zwd, probe_x, out_force, out_probe):
     """Advance ``n_steps`` (tw: the track kernels' scratch); ``wheel_mass <= 0``: constant loads ``load`` on the rail; else wheels.

@@ -21,6 +21,7 @@ from flexrail.track.bloch import bloch_system, point_response, solve_harmonic
 from flexrail.track.kernels import set_wheel_loads, track_pads, track_rails
 from flexrail.track.model import _assemble, beam_families
 from flexrail.track.residual import kernel_direct, kernel_from_tables, residual_coefficients
+from sim_helpers import zhai_step
 
 XI = np.array([0.0, 0.075, 0.15, 0.3, 0.45, 0.525]) + 12 * 0.6  # positions in one bay [m]
 
@@ -83,11 +84,7 @@ def _harmonic_run(model, tw, q, qd, x, load, omega, dt, n, out):
     kin = np.zeros((1, 6))
     for step in range(n + 1):
         if step > 0:
-            psi = 0.0 if step == 1 else 0.5
-            for i in range(q.size):
-                q[i] += qd[i] * dt + (0.5 + psi) * acc[i] * dt * dt - psi * prev[i] * dt * dt
-                qd[i] += (1.0 + psi) * acc[i] * dt - psi * prev[i] * dt
-                prev[i] = acc[i]
+            zhai_step(q, qd, acc, prev, dt, 0.0 if step == 1 else 0.5)
         f[0] = load * np.sin(omega * step * dt)
         track_pads(model, tw, q, qd, wx, wr, 0.0, dt if step > 0 else 0.0, acc)
         rail_kinematics(model, tw, q, qd, wx, wr, kin)
@@ -165,14 +162,8 @@ def _rolling_wheels(model, tw, q, qd, wx0, speed, load, mass, g_hertz, dt, n, ou
     for step in range(n + 1):
         if step > 0:
             psi = 0.0 if step == 1 else 0.5
-            for i in range(q.size):
-                q[i] += qd[i] * dt + (0.5 + psi) * acc[i] * dt * dt - psi * prev[i] * dt * dt
-                qd[i] += (1.0 + psi) * acc[i] * dt - psi * prev[i] * dt
-                prev[i] = acc[i]
-            for w in range(nw):
-                zw[w] += zwd[w] * dt + (0.5 + psi) * aw[w] * dt * dt - psi * awp[w] * dt * dt
-                zwd[w] += (1.0 + psi) * aw[w] * dt - psi * awp[w] * dt
-                awp[w] = aw[w]
+            zhai_step(q, qd, acc, prev, dt, psi)
+            zhai_step(zw, zwd, aw, awp, dt, psi)
         for w in range(nw):
             wx[w] = wx0[w] + speed * step * dt
         track_pads(model, tw, q, qd, wx, wr, speed, dt if step > 0 else 0.0, acc)
