@@ -261,3 +261,23 @@ def test_mean_slope_over_a_step_weighs_the_kink_over_a_pad_by_the_window(models)
     assert np.max(np.abs(du - inside)) < 1e-9 * np.max(np.abs(inside))
     wheel_slope(model, p * ls + 4.5 * hx, 0.0, du)
     assert np.all(du == 0.0)
+
+
+def test_wheel_field_rate_does_not_depend_on_what_was_evaluated_before(models):
+    """The couplings' mean slope is kept per wheelset position and window: a static evaluation at a
+    position (no rate) followed by a step at the same position gives the same field and rate as the step
+    alone (bit for bit), and the rate is there."""
+    model = models[1000.0]
+    wx, wr = np.array([12.3, 12.3]), np.array([0, 1], dtype=np.int64)
+    q, qd, acc = np.zeros(model.n_dof), np.zeros(model.n_dof), np.zeros(model.n_dof)
+    load = np.array([6.5e4, 6.4e4])
+    out = []
+    for static_first in (False, True):
+        tw = new_track_work(model)
+        set_wheel_loads(model, tw, load, np.zeros(2), np.zeros(2), 0.0)
+        if static_first:
+            track_pads(model, tw, q, qd, wx, wr, 0.0, 0.0, acc)
+        track_pads(model, tw, q, qd, wx, wr, 83.3, 1e-4, acc)
+        out.append((tw.wres.copy(), tw.wrate.copy()))
+    assert np.max(np.abs(out[0][1])) > 0.0
+    assert np.array_equal(out[0][0], out[1][0]) and np.array_equal(out[0][1], out[1][1])

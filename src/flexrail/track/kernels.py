@@ -392,8 +392,9 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
     The wheels are where they are now (``wheel_x``): the couplings ``u_r(x)`` and their slope along x
     are exact functions of the position, so the kink of the field when a wheel passes over a pad falls
     where it is, and its slope is the mean over the step (:func:`~flexrail.track.residual.wheel_slope`),
-    so a kink inside a step counts in proportion. The loads are not known yet (the contact comes after the pads); they are extrapolated
-    from the last three steps (``EXTRAP_A``, ``EXTRAP_B``). The rate is ``speed du/dx P + u dP/dt``.
+    so a kink inside a step counts in proportion. The loads are not known yet (the contact comes after
+    the pads); they are extrapolated from the last three steps (``EXTRAP_A``, ``EXTRAP_B``). The rate is
+    ``speed du/dx P + u dP/dt``.
     dt = 0 (a static evaluation): the last loads as they are, without rate.
     """
     ns = m.n_sleepers
@@ -413,9 +414,11 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
         b = 3 * wheel_rail[w]
         x = wrap(m, wheel_x[w])
         k = _slot(m, tw, x)
-        if tw.du_x[k] != x:
-            wheel_slope(m, x, 0.5 * vel * dt, tw.du[k])
+        half = 0.5 * vel * dt
+        if tw.du_x[k] != x or tw.du_half[k] != half:  # both wheels of a wheelset share it
+            wheel_slope(m, x, half, tw.du[k])
             tw.du_x[k] = x
+            tw.du_half[k] = half
         u, du = tw.u[k], tw.du[k]
         for f in range(3):
             load = a0 * wl[0, w, f] + a1 * wl[1, w, f] + a2 * wl[2, w, f]
