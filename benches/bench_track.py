@@ -176,9 +176,11 @@ def _loop_kernels(model, tw, q, wx, wr, f, z, acc, kin, n):
 
 
 def _amplitude(force, dt, freq):
-    """Amplitude of the force component at ``freq`` over the record (whole number of periods)."""
-    n_per = int(round(1.0 / (freq * dt)))
-    n = (force.shape[0] // n_per) * n_per
+    """Amplitude of the force component at ``freq``: the DFT at that frequency over the whole number of its
+    periods that fits at the end of the record (to within one sample; a window of a whole number of steps
+    per period, rounded, leaks the mean and the other lines into it when the period is not a whole number
+    of steps)."""
+    n = int(np.floor(force.shape[0] * freq * dt) / (freq * dt))
     t = np.arange(n) * dt
     x = force[-n:] - force[-n:].mean(axis=0)
     c = 2 / n * np.abs((x * np.exp(-2j * np.pi * freq * t)[:, None]).sum(axis=0))

@@ -33,7 +33,7 @@ def test_bad_frequency_range_is_a_user_error(capsys):
 def test_info_json(capsys):
     assert main(["track", "info", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    assert data["n_sleepers"] == 128 and data["ring_length_m"] == pytest.approx(76.8)
+    assert data["n_sleepers"] == 100 and data["ring_length_m"] == pytest.approx(60.0)
     assert data["stable_time_step_s"] > 1e-4
 
 

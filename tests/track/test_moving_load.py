@@ -5,7 +5,7 @@
   ring (fe_reference.py) shifted by the load position: within 2 % of the peak deflection (the
   modal-vs-FE static difference is below 1 %, quasi-static dynamic amplification below 0.5 %).
 * A car's eight wheels (unsprung mass, Hertz springs) at 300 km/h: the wheel-rail forces on the
-  default 76.8 m ring and on a 307 m ring agree to 0.1 % of the static load, so the ring's wrap
+  default 60 m ring and on a 307 m ring agree to 0.1 % of the static load, so the ring's wrap
   around does not reach the wheels.
 * Runs of any length: on a 38.4 m ring a bogie laps three times; the force at the same place on the
   ring two laps apart differs by less than 0.05 % of the static load (the response under the load

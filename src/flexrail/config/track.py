@@ -99,7 +99,7 @@ class TrackSpec(Spec):
     ballast: BallastSpec = F(BallastSpec(), "ballast and subgrade")
     window_length: Q("m") = F(
         60.0,
-        "least length of the cyclic (ring) track; the ring holds the next power-of-two number of sleepers",
+        "least length of the cyclic (ring) track; the ring holds the least whole number of sleepers that covers it",
         gt=5, le=2000,
     )
     cutoff_frequency: Q("Hz") = F(

@@ -43,7 +43,7 @@ class TrackModel(NamedTuple):
     """Everything the track kernels need; read-only (the scratch is a :class:`TrackWork`)."""
 
     n_dof: int                  # length of q
-    n_sleepers: int             # Ns, a power of two
+    n_sleepers: int             # Ns
     spacing: float              # Ls [m]
     ring_length: float          # L = Ns Ls [m]
     n_max: int                  # largest wave-number index of any beam
@@ -127,9 +127,9 @@ def new_track_work(model: "TrackModel") -> TrackWork:
 
 
 def ring_sleepers(track: TrackSpec) -> int:
-    """Number of sleepers of the ring: the least power of two with Ns Ls >= window_length (>= 8)."""
+    """Number of sleepers of the ring: the least Ns with Ns Ls >= window_length (>= 8)."""
     need = math.ceil(track.window_length / track.sleeper.spacing - 1e-9)
-    return max(8, 1 << max(0, (need - 1).bit_length()))
+    return max(8, need)
 
 
 def beam_families(track: TrackSpec, ring_length: float) -> tuple[BeamFamily, BeamFamily, BeamFamily]:

@@ -130,12 +130,15 @@ def wheel_weights(m, x, u):
         j = N_XI - 1
     a = t - j
     h = m.res_bay
-    mask = ns - 1  # Ns is a power of two (flexrail.track.model.ring_sleepers)
     for f in range(3):
         h0, h1 = h[f, j], h[f, j + 1]
         uf = u[f]
+        idx = 0
         for r in range(ns):
-            e = m.unit_roots[(r * p) & mask]
+            e = m.unit_roots[idx]
+            idx += p
+            if idx >= ns:
+                idx -= ns
             hr = h0[r].real + a * (h1[r].real - h0[r].real)
             hi = h0[r].imag + a * (h1[r].imag - h0[r].imag)
             uf[r] = complex(e.real * hr - e.imag * hi, e.real * hi + e.imag * hr)
@@ -162,7 +165,6 @@ def wheel_slope(m, x, half, du):
     zero."""
     ns = m.n_sleepers
     h = m.res_bay
-    mask = ns - 1  # Ns is a power of two (flexrail.track.model.ring_sleepers)
     if half <= 0.0:
         for f in range(3):
             for r in range(ns):
@@ -178,8 +180,12 @@ def wheel_slope(m, x, half, du):
         for f in range(3):
             ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
             df = du[f]
+            idx = 0
             for r in range(ns):
-                e = m.unit_roots[(r * pa) & mask]
+                e = m.unit_roots[idx]
+                idx += pa
+                if idx >= ns:
+                    idx -= ns
                 dre = ((hb0[r].real + ab * (hb1[r].real - hb0[r].real))
                        - (ha0[r].real + aa * (ha1[r].real - ha0[r].real))) * inv
                 dim = ((hb0[r].imag + ab * (hb1[r].imag - hb0[r].imag))
@@ -190,8 +196,8 @@ def wheel_slope(m, x, half, du):
         ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
         df = du[f]
         for r in range(ns):
-            ub = m.unit_roots[(r * pb) & mask] * (hb0[r] + ab * (hb1[r] - hb0[r]))
-            ua = m.unit_roots[(r * pa) & mask] * (ha0[r] + aa * (ha1[r] - ha0[r]))
+            ub = m.unit_roots[(r * pb) % ns] * (hb0[r] + ab * (hb1[r] - hb0[r]))
+            ua = m.unit_roots[(r * pa) % ns] * (ha0[r] + aa * (ha1[r] - ha0[r]))
             df[r] = (ub - ua) * inv
 
 
