@@ -14,7 +14,7 @@ from flexrail.solver.simulate import _run, data_of
 def test_second_order_convergence_on_the_coupled_model():
     # Reference: the same run at dt = 6.25e-6 s. Errors of the front wheel's vertical force over
     # the weld-dip passage at dt = 1e-4, 5e-5, 2.5e-5 must fall at least at order 1.3 and be below
-    # 1 % of the peak at dt = 1e-4 [measured: 703, 167, 33 N, order 2.2, 0.9 % of the peak].
+    # 1 % of the peak at dt = 1e-4 [measured: 708, 167, 33 N, order 2.2, 0.9 % of the peak].
     # Zhai's scheme is second order; the wheel loads' field at the pads is built at the wheels'
     # positions of the step (loads extrapolated, quadratic), the pads' series relaxation is backward
     # Euler (flexrail.track.residual), and the shear kink over each pad makes a sub-millisecond force

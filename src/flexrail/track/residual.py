@@ -116,34 +116,6 @@ def kernel_from_tables(model, d) -> np.ndarray:
     return out
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
-def wheel_weights(m, x, u):
-    """``u[f, r] = u_r(x)`` for f = vertical, lateral, torsion, at a position ``x`` in [0, L)
-    (linear interpolation in the bay)."""
-    ns = m.n_sleepers
-    p = int(x / m.spacing)
-    if p >= ns:
-        p = ns - 1
-    t = (x - p * m.spacing) / m.spacing * N_XI
-    j = int(t)
-    if j >= N_XI:
-        j = N_XI - 1
-    a = t - j
-    h = m.res_bay
-    for f in range(3):
-        h0, h1 = h[f, j], h[f, j + 1]
-        uf = u[f]
-        idx = 0
-        for r in range(ns):
-            e = m.unit_roots[idx]
-            idx += p
-            if idx >= ns:
-                idx -= ns
-            hr = h0[r].real + a * (h1[r].real - h0[r].real)
-            hi = h0[r].imag + a * (h1[r].imag - h0[r].imag)
-            uf[r] = complex(e.real * hr - e.imag * hi, e.real * hi + e.imag * hr)
-
-
 @njit(cache=True, nogil=True, inline="always")
 def _bay_point(m, x):
     """(bay p, table interval j, fraction a) of a position x in [0, L)."""
@@ -155,6 +127,32 @@ def _bay_point(m, x):
     if j >= N_XI:
         j = N_XI - 1
     return p, j, t - j
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _root_step(idx, p, ns):
+    """The next unit-root index: (idx + p) mod ns, for 0 <= idx, p < ns (no integer division)."""
+    idx += p
+    return idx - ns if idx >= ns else idx
+
+
+@njit(cache=True, nogil=True, fastmath=FAST)
+def wheel_weights(m, x, u):
+    """``u[f, r] = u_r(x)`` for f = vertical, lateral, torsion, at a position ``x`` in [0, L)
+    (linear interpolation in the bay)."""
+    ns = m.n_sleepers
+    p, j, a = _bay_point(m, x)
+    h = m.res_bay
+    for f in range(3):
+        h0, h1 = h[f, j], h[f, j + 1]
+        uf = u[f]
+        idx = 0
+        for r in range(ns):
+            e = m.unit_roots[idx]
+            idx = _root_step(idx, p, ns)
+            hr = h0[r].real + a * (h1[r].real - h0[r].real)
+            hi = h0[r].imag + a * (h1[r].imag - h0[r].imag)
+            uf[r] = complex(e.real * hr - e.imag * hi, e.real * hi + e.imag * hr)
 
 
 @njit(cache=True, nogil=True, fastmath=FAST)
@@ -183,9 +181,7 @@ def wheel_slope(m, x, half, du):
             idx = 0
             for r in range(ns):
                 e = m.unit_roots[idx]
-                idx += pa
-                if idx >= ns:
-                    idx -= ns
+                idx = _root_step(idx, pa, ns)
                 dre = ((hb0[r].real + ab * (hb1[r].real - hb0[r].real))
                        - (ha0[r].real + aa * (ha1[r].real - ha0[r].real))) * inv
                 dim = ((hb0[r].imag + ab * (hb1[r].imag - hb0[r].imag))
