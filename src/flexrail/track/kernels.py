@@ -356,7 +356,7 @@ def _slot(m, tw, x):
     k = tw.slot_next[0]
     tw.slot_next[0] = (k + 1) % tw.slot_x.size
     wheel_weights(m, x, tw.u[k])
-    tw.du_x[k] = math.nan
+    tw.du_half[k] = math.nan  # the slope of the new position is computed when a step needs it (wheel_field)
     _wheel_trig(m, tw.trig[k, 0], tw.trig[k, 1], x)
     tw.slot_x[k] = x
     return k
@@ -402,6 +402,7 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
     inv = 1.0 / dt if dt > 0.0 else 0.0
     b0, b1, b2 = EXTRAP_B[0] * inv, EXTRAP_B[1] * inv, EXTRAP_B[2] * inv
     vel = speed if dt > 0.0 else 0.0
+    half = 0.5 * vel * dt  # the window of the couplings' mean slope: the step's travel
     wl = tw.wload
     nw = wheel_x.size
     if nw > wl.shape[1]:
@@ -414,10 +415,8 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
         b = 3 * wheel_rail[w]
         x = wrap(m, wheel_x[w])
         k = _slot(m, tw, x)
-        half = 0.5 * vel * dt
-        if tw.du_x[k] != x or tw.du_half[k] != half:  # both wheels of a wheelset share it
+        if tw.du_half[k] != half:  # both wheels of a wheelset share it
             wheel_slope(m, x, half, tw.du[k])
-            tw.du_x[k] = x
             tw.du_half[k] = half
         u, du = tw.u[k], tw.du[k]
         for f in range(3):

@@ -105,8 +105,7 @@ class TrackWork(NamedTuple):
     u: np.ndarray      # (N_SLOT, 3, Ns) complex128: wheel-pad couplings at the last N_SLOT positions
     du: np.ndarray     # (N_SLOT, 3, Ns) complex128: their mean slope along x over the step [1/m] (residual.wheel_slope)
     slot_x: np.ndarray  # (N_SLOT,) the positions they are for (NaN: empty)
-    du_x: np.ndarray   # (N_SLOT,) the position du is for (NaN: none)
-    du_half: np.ndarray  # (N_SLOT,) and the half window it is for [m] (speed dt / 2)
+    du_half: np.ndarray  # (N_SLOT,) the half window du is for [m] (speed dt / 2; NaN: none yet for the slot's position)
     slot_next: np.ndarray  # (1,) int64: the slot to overwrite next
     pad_coef: np.ndarray  # (Ns, 10) the pads' series coefficients for the step pad_dt (kernels._pad_coefficients)
     pad_dt: np.ndarray    # (1,) the step they are for (NaN: none)
@@ -121,7 +120,6 @@ def new_track_work(model: "TrackModel") -> TrackWork:
                      np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns), dtype=c),
                      np.zeros((N_LOAD_HISTORY, N_WHEEL, 3)), np.zeros((N_SLOT, 3, ns), dtype=c),
                      np.zeros((N_SLOT, 3, ns), dtype=c), np.full(N_SLOT, np.nan), np.full(N_SLOT, np.nan),
-                     np.full(N_SLOT, np.nan),
                      np.zeros(1, dtype=np.int64),
                      np.zeros((ns, 10)), np.full(1, np.nan))
 

@@ -136,6 +136,15 @@ def _root_step(idx, p, ns):
     return idx - ns if idx >= ns else idx
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _coupling(e, h0, h1, a):
+    """``e (h0 + a (h1 - h0))``: a table value interpolated and rotated by the bay's unit root ``e``, in real
+    arithmetic (a float times a complex is a complex product in Numba)."""
+    hr = h0.real + a * (h1.real - h0.real)
+    hi = h0.imag + a * (h1.imag - h0.imag)
+    return complex(e.real * hr - e.imag * hi, e.real * hi + e.imag * hr)
+
+
 @njit(cache=True, nogil=True, fastmath=FAST)
 def wheel_weights(m, x, u):
     """``u[f, r] = u_r(x)`` for f = vertical, lateral, torsion, at a position ``x`` in [0, L)
@@ -148,11 +157,8 @@ def wheel_weights(m, x, u):
         uf = u[f]
         idx = 0
         for r in range(ns):
-            e = m.unit_roots[idx]
+            uf[r] = _coupling(m.unit_roots[idx], h0[r], h1[r], a)
             idx = _root_step(idx, p, ns)
-            hr = h0[r].real + a * (h1[r].real - h0[r].real)
-            hi = h0[r].imag + a * (h1[r].imag - h0[r].imag)
-            uf[r] = complex(e.real * hr - e.imag * hi, e.real * hi + e.imag * hr)
 
 
 @njit(cache=True, nogil=True, fastmath=FAST)
@@ -168,33 +174,19 @@ def wheel_slope(m, x, half, du):
             for r in range(ns):
                 du[f, r] = 0.0
         return
-    xa, xb = x - half, x + half
-    xa = xa % m.ring_length
-    xb = xb % m.ring_length
-    pa, ja, aa = _bay_point(m, xa)
-    pb, jb, ab = _bay_point(m, xb)
+    pa, ja, aa = _bay_point(m, (x - half) % m.ring_length)
+    pb, jb, ab = _bay_point(m, (x + half) % m.ring_length)
     inv = 0.5 / half
-    if pa == pb:  # one bay (nearly always: a step moves a wheel by a few mm): one rotation by the bay's roots
-        for f in range(3):
-            ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
-            df = du[f]
-            idx = 0
-            for r in range(ns):
-                e = m.unit_roots[idx]
-                idx = _root_step(idx, pa, ns)
-                dre = ((hb0[r].real + ab * (hb1[r].real - hb0[r].real))
-                       - (ha0[r].real + aa * (ha1[r].real - ha0[r].real))) * inv
-                dim = ((hb0[r].imag + ab * (hb1[r].imag - hb0[r].imag))
-                       - (ha0[r].imag + aa * (ha1[r].imag - ha0[r].imag))) * inv
-                df[r] = complex(e.real * dre - e.imag * dim, e.real * dim + e.imag * dre)
-        return
     for f in range(3):
         ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
         df = du[f]
+        ia = 0
+        ib = 0
         for r in range(ns):
-            ub = m.unit_roots[(r * pb) % ns] * (hb0[r] + ab * (hb1[r] - hb0[r]))
-            ua = m.unit_roots[(r * pa) % ns] * (ha0[r] + aa * (ha1[r] - ha0[r]))
-            df[r] = (ub - ua) * inv
+            d = _coupling(m.unit_roots[ib], hb0[r], hb1[r], ab) - _coupling(m.unit_roots[ia], ha0[r], ha1[r], aa)
+            df[r] = complex(d.real * inv, d.imag * inv)
+            ia = _root_step(ia, pa, ns)
+            ib = _root_step(ib, pb, ns)
 
 
 @njit(cache=True, nogil=True)
