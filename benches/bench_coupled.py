@@ -77,7 +77,7 @@ def numpy_step_cost(overrides: list[str], n_steps: int = 60) -> float:
     data = data_of(sim, st, ws)
     t0 = time.perf_counter()
     run_numpy(sim, copy.deepcopy(st), n_steps, dampers=(ws.yd_e.copy(), ws.yd_f.copy()), lateral_creep=ws.ty.copy(),
-              track=(data.track.force.copy(), ws.wheel_x.copy(), *ws.wwload.T.copy()))
+              track=(data.track.force.copy(), ws.wheel_x.copy(), ws.fz.copy(), ws.fy.copy(), ws.mx.copy()))
     return (time.perf_counter() - t0) / n_steps
 
 

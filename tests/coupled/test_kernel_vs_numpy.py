@@ -40,7 +40,7 @@ def test_kernel_matches_numpy_reference():
     n = 300
     record = np.zeros((n, 8 * K.NREC_WHEEL + 2 * st.xv.size))
     data = data_of(sim, st, ws)
-    track0 = (data.track.force.copy(), ws.wheel_x.copy(), *ws.wwload.T.copy())
+    track0 = (data.track.force.copy(), ws.wheel_x.copy(), ws.fz.copy(), ws.fy.copy(), ws.mx.copy())
     K.run_chunk(sim.model, data, n, 0, spec.solver.time_step, 0.5, 0.5, 10**6, record, 1, 0)
     q_numpy, (xv, vv, xt, vt) = run_numpy(sim, st0, n, dampers=dampers0, lateral_creep=creep0, track=track0)
     q_kernel = record[:, K.W_Q]

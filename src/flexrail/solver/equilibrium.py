@@ -71,8 +71,7 @@ def initial_state(sim) -> tuple[State, Workspace, StaticSolution]:
     layout = VehicleLayout(sim.vehicle.n_modes)
     free = _symmetric_unknowns(layout)
     for it in range(1, 30):
-        st.xt[:] = static_state(sim.track, wx, wr, loads[0], loads[1], loads[2], work=tw)
-        ws.wwload[:, 0], ws.wwload[:, 1], ws.wwload[:, 2] = loads
+        st.xt[:] = static_state(sim.track, wx, wr, loads[0], loads[1], loads[2], work=tw)  # records the loads in tw
         if it == 1:
             sag = _initial_sag(sim, st, ws, tw)
             st.xv[layout.dofs(Z)] = sag
@@ -101,7 +100,6 @@ def initial_state(sim) -> tuple[State, Workspace, StaticSolution]:
     _accelerations(sim, st, ws, tw)
     st.avp[:] = st.av
     st.atp[:] = st.at
-    ws.wwload[:, 0], ws.wwload[:, 1], ws.wwload[:, 2] = ws.fz, ws.fy, ws.mx
     return st, ws, StaticSolution(it, loads[0])
 
 

@@ -93,7 +93,9 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     rail_kinematics(track, tw, xt, vt, ws.wheel_x, ws.wheel_rail, ws.rk)
     # the rail modes left out of the basis respond quasi-statically: their deflection under the pads
     # is in rail_kinematics; under the other wheels of the same rail it is a constant flexibility of
-    # the wheelbase (model.wheel_flex) times their loads of the last step; under the wheel's own load
+    # the wheelbase (model.wheel_flex) times their loads of the last step (tw.wload[0], the track's record
+    # of them: fz, fy and the torsion load mx + h_head fy; static evaluations keep the loads the
+    # equilibrium set, flexrail.track.kernels.set_wheel_loads); under the wheel's own load
     # it is solved in series with the contact (along the normal with the Hertz spring, along the
     # lateral creep direction with the creep force, flexrail.solver.wheel_rail), not fed back as a
     # lagged displacement (that loop is unstable in flange contact: gain k_H sin^2(delta) r_lat > 1)
@@ -101,10 +103,9 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     for w in range(8):
         for v in range(8):
             fl = model.wheel_flex[w, v]
-            tz, ty, tm = ws.wwload[v, 0], ws.wwload[v, 1], ws.wwload[v, 2]
-            tor = fl[2] * (tm + h * ty)
-            ws.rk[w, 0] += fl[0] * tz
-            ws.rk[w, 2] += fl[1] * ty + h * tor
+            tor = fl[2] * tw.wload[0, v, 2]
+            ws.rk[w, 0] += fl[0] * tw.wload[0, v, 0]
+            ws.rk[w, 2] += fl[1] * tw.wload[0, v, 1] + h * tor
             ws.rk[w, 4] += tor
     residual_flexibility(track, ws.wheel_x, ws.wheel_rail, ws.rres)
     for w in range(8):
@@ -155,9 +156,6 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     for i in range(av.size):
         av[i] = ws.fv[i] * veh.inv_mass[i]
     track_rails(model.track, tw, xt, ws.wheel_x, ws.wheel_rail, ws.fz, ws.fy, ws.mx, dt, at)
-    if dt > 0.0:  # static evaluations (dt = 0) keep the loads the equilibrium set
-        for w in range(8):
-            ws.wwload[w, 0], ws.wwload[w, 1], ws.wwload[w, 2] = ws.fz[w], ws.fy[w], ws.mx[w]
 
 
 @njit(cache=True)

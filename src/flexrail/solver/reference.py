@@ -151,7 +151,7 @@ def run_numpy(sim, state, n_steps: int, step0: int = 0, dampers=None, lateral_cr
     ``dampers`` = (elongations, forces) of the yaw dampers at the start (zeros if None);
     ``lateral_creep`` (8, 2) the lateral creep forces of the step before (zeros if None);
     ``track`` = (pad element forces (6, Ns), wheel x (8,), fz, fy, mx (8,)) of the step before,
-    e.g. ``(tw.force, ws.wheel_x, *ws.wwload.T)`` of the kernel's Data at the start of a run (the
+    e.g. ``(tw.force, ws.wheel_x, ws.fz, ws.fy, ws.mx)`` of the kernel's Data at the start of a run (the
     loads of the step before that are taken equal, as the kernel's Data starts).
     """
     ref = ReferenceModel(sim)

@@ -129,12 +129,13 @@ def _prepare(spec: FlexrailSpec):
 
 def data_of(sim: Simulation, st, ws) -> Data:
     """The run's Data from a state and workspace (e.g. from ``initial_state``) and its track work:
-    the pad forces of the state and the wheel loads in ``ws`` (the last evaluation) recorded for the pads' field,
+    the pad forces of the state and the wheel loads of the last evaluation in ``ws`` (``fz``, ``fy``, ``mx``)
+    recorded for the left-out field at the pads and the other wheels,
     (flexrail.track.residual)."""
     from flexrail.track.kernels import set_wheel_loads, track_pads
 
     tw = new_track_work(sim.track)
-    set_wheel_loads(sim.track, tw, ws.wwload[:, 0].copy(), ws.wwload[:, 1].copy(), ws.wwload[:, 2].copy(), 0.0)
+    set_wheel_loads(sim.track, tw, ws.fz, ws.fy, ws.mx, 0.0)
     track_pads(sim.track, tw, st.xt, st.vt, ws.wheel_x, ws.wheel_rail, 0.0, 0.0, np.zeros(sim.track.n_dof))
     return Data(st, ws, tw)
 

@@ -131,7 +131,6 @@ class Workspace(NamedTuple):
     pts: np.ndarray  # (2, NPT) per-point scratch of one wheel
     nyq: np.ndarray  # (8,) int consecutive sign alternations of the lateral force (state)
     nyq_f: np.ndarray  # (8, 2) last lateral force and its last step-to-step change [N] (state)
-    wwload: np.ndarray  # (8, 3) fz, fy, mx of the last step, for the other wheels' residual deflection (state)
     xg: np.ndarray  # (n_v,) coordinates the suspension sees in a curve: x + G (flexrail.curve.kernel)
     vg: np.ndarray  # (n_v,) ... and their rates v + dG/dt
     cl: np.ndarray  # (7, NCL) centre-line values at each body's position
@@ -144,7 +143,7 @@ def new_workspace(n_vehicle: int) -> Workspace:
         z(NPOSE), z((8, 6)), z(8), z((8, 4)), z((2, NFIELDS)), z(4), z(3), z((8, NRES)), z(8),
         np.zeros(8, np.int64), z(8), z(8), z(8), z(n_vehicle), z((8, 4)), z(2), np.zeros(8, np.int64),
         np.zeros(1, np.int64), z(4), z(4), z((8, 3)), z((8, 2)), z((2, NPT)), np.zeros(8, np.int64), z((8, 2)),
-        z((8, 3)), z(n_vehicle), z(n_vehicle), z((7, NCL)), z((7, NCL)),
+        z(n_vehicle), z(n_vehicle), z((7, NCL)), z((7, NCL)),
     )
 
 
