@@ -94,8 +94,7 @@ def analysis_window(steady: xr.Dataset, window: tuple[float, float] | None,
     if spec is not None and spec.track.layout:
         from flexrail.curve import geometry
 
-        g = spec.vehicle.geometry
-        car = 2.0 * (g.half_bogie_distance + g.half_wheelbase)
+        car = spec.vehicle.geometry.wheelset_span
         for _, s0, s1 in geometry.circular_parts(geometry.layout_of(spec)):
             a, b = max(lo, s0 + car), min(hi, s1)
             if b - a >= MIN_CIRCLE_WINDOW:
@@ -177,8 +176,7 @@ def _tables(out: Path, rows, spec, boundary, win, freqs, warnings) -> dict[str, 
     if spec.track.layout:
         from flexrail.curve.describe import describe_layout
 
-        g = spec.vehicle.geometry
-        car = 2 * (g.half_bogie_distance + g.half_wheelbase)
+        car = spec.vehicle.geometry.wheelset_span
         head += [(f"Layout: {describe_layout(spec)}. Curving rows: quasi-static means over the whole record's "
                   f"samples in each circular part, {car:g} m (the car length) from its ends."), ""]
     tail = ["", "## Warnings", ""] + ([f"- {w}" for w in warnings] or ["- none"])

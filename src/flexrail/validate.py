@@ -161,17 +161,11 @@ def _channels(spec) -> str:
     return f"{n} channel(s) recorded" + ("" if spec.output.channels else " (all)")
 
 
-def run_start(spec) -> float:
-    """Track position of the front wheelset at t = 0 [m] (flexrail.solver.build: vehicle length + margin)."""
-    from flexrail.solver.build import START_MARGIN
-
-    g = spec.vehicle.geometry
-    return 2.0 * (g.half_bogie_distance + g.half_wheelbase) + START_MARGIN
-
-
 def run_end(spec) -> float:
     """Last track position the irregularity record must cover [m] (as flexrail.solver.build)."""
-    return run_start(spec) + spec.solver.speed * spec.solver.duration + 2.0
+    from flexrail.solver.build import front_start
+
+    return front_start(spec) + spec.solver.speed * spec.solver.duration + 2.0
 
 
 def _run_size(spec) -> str:

@@ -7,6 +7,7 @@ import pytest
 import xarray as xr
 
 from flexrail.config.layout import CurveSegment, StraightSegment, TransitionSegment
+from flexrail.config.vehicle import VehicleGeometrySpec
 from flexrail.curve import geometry as G
 from flexrail.post import curving as C
 
@@ -38,7 +39,7 @@ def test_angle_of_attack():
 
 
 def test_wheelset_positions():
-    x = C.car_wheelset_x(9.0, 1.25)
+    x = VehicleGeometrySpec(half_bogie_distance=9.0, half_wheelbase=1.25).wheelset_x
     pos = C.wheelset_positions(np.array([100.0, 200.0]), x)
     np.testing.assert_allclose(pos, [[100, 97.5, 82, 79.5], [200, 197.5, 182, 179.5]])
 

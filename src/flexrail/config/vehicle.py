@@ -73,6 +73,21 @@ class VehicleGeometrySpec(Spec):
     secondary_below_bogie: Q("m") = F(0.081, "depth of the secondary suspension plane below the bogie centre of gravity", ge=-1, le=1)
     bogie_above_wheelset: Q("m") = F(0.14, "height of the bogie centre of gravity above the wheelset centre", ge=-1, le=1)
 
+    @property
+    def wheelset_x(self):
+        """Body-fixed X of the four wheelsets from the car centre, leading first [m]: lc + lt, lc - lt,
+        -lc + lt, -lc - lt (a NumPy array)."""
+        import numpy as np
+
+        lc, lt = self.half_bogie_distance, self.half_wheelbase
+        return np.array([lc + lt, lc - lt, -lc + lt, -lc - lt])
+
+    @property
+    def wheelset_span(self) -> float:
+        """From the leading to the trailing wheelset, 2 (lc + lt) [m]: the car length that places the run's start
+        and the curving windows."""
+        return 2.0 * (self.half_bogie_distance + self.half_wheelbase)
+
 
 class VehicleSpec(Spec):
     """The 35-DOF car: one car body, two bogie frames and four wheelsets."""

@@ -263,8 +263,7 @@ def tabulate(layout: Layout, s_end: float | None = None, spacing: float = 0.5) -
 
 def run_end_position(spec) -> float:
     """Track position [m] the front wheelset reaches at the end of the run (vehicle length + margin + v T)."""
-    g = spec.vehicle.geometry
-    return 2.0 * (g.half_bogie_distance + g.half_wheelbase) + RUN_START_MARGIN + spec.solver.speed * spec.solver.duration
+    return spec.vehicle.geometry.wheelset_span + RUN_START_MARGIN + spec.solver.speed * spec.solver.duration
 
 
 def circular_parts(layout: Layout) -> list[tuple[int, float, float]]:

@@ -36,12 +36,6 @@ def wheelset_positions(distance, wheelset_x) -> np.ndarray:
     return np.asarray(distance, float)[..., None] - (x[0] - x)
 
 
-def car_wheelset_x(half_bogie_distance: float, half_wheelbase: float) -> np.ndarray:
-    """Body-fixed X of the four wheelsets of the car, leading first [m]."""
-    lc, lt = float(half_bogie_distance), float(half_wheelbase)
-    return np.array([lc + lt, lc - lt, -lc + lt, -lc - lt])
-
-
 def angle_of_attack(yaw, position, layout: geometry.Layout, reference_position=None):
     """Angle of attack [rad]: the wheelset's yaw relative to the local track tangent at its position.
 

@@ -119,12 +119,10 @@ def curve_run(ds: xr.Dataset, trim: float | None = None) -> CurveRun:
     if not spec.track.layout:
         raise PostError("the run is on straight track (track.layout is empty): there is no curve to summarise")
     g = spec.vehicle.geometry
-    car = 2.0 * (g.half_bogie_distance + g.half_wheelbase)
-    trim = car if trim is None else float(trim)
+    trim = g.wheelset_span if trim is None else float(trim)
     if not trim >= 0:
         raise PostError(f"trim must be a length >= 0 m, got {trim!r}")
-    x = curving.car_wheelset_x(g.half_bogie_distance, g.half_wheelbase)
-    positions = curving.wheelset_positions(ds["distance"].values, x)
+    positions = curving.wheelset_positions(ds["distance"].values, g.wheelset_x)
     return CurveRun(spec, geometry.layout_of(spec), positions, trim)
 
 

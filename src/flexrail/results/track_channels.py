@@ -37,13 +37,11 @@ class TrackChannels:
 
     def __init__(self, spec):
         from flexrail.curve import geometry
-        from flexrail.post.curving import car_wheelset_x
 
         self.on = bool(spec.track.layout)
         if not self.on:
             return
-        g = spec.vehicle.geometry
-        self.wheelset_x = car_wheelset_x(g.half_bogie_distance, g.half_wheelbase)  # as flexrail.vehicle.suspension
+        self.wheelset_x = spec.vehicle.geometry.wheelset_x
         self.layout = geometry.layout_of(spec)
         self.speed = float(spec.solver.speed)
 

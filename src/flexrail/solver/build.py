@@ -131,10 +131,14 @@ def _check_defects(spec: FlexrailSpec, x_begin: float) -> None:
                 "wheelset starts at x_start; distances are recorded in the 'distance' coordinate)")
 
 
+def front_start(spec: FlexrailSpec) -> float:
+    """Track position [m] of the front wheelset at t = 0, x_start: the car's length past the margin (no model built)."""
+    return spec.vehicle.geometry.wheelset_span + START_MARGIN
+
+
 def defect_region_start(spec: FlexrailSpec) -> float:
     """First track position [m] where a rail defect may begin: x_start + FADE_IN (no model built)."""
-    g = spec.vehicle.geometry
-    return 2.0 * (g.half_bogie_distance + g.half_wheelbase) + START_MARGIN + FADE_IN
+    return front_start(spec) + FADE_IN
 
 
 def wheel_flexibility(track: TrackModel, wheelset_x: np.ndarray) -> np.ndarray:
@@ -162,8 +166,7 @@ def build_simulation(spec: FlexrailSpec) -> Simulation:
     track = _track(spec.track.modal_json())
     g = spec.vehicle.geometry
     table = _table(spec.contact.model_dump_json(), g.wheel_radius, g.half_rolling_circle_distance)
-    length_vehicle = float(vehicle.wheelset_x[0] - vehicle.wheelset_x[-1])
-    x_start = length_vehicle + START_MARGIN
+    x_start = front_start(spec)
     _check_defects(spec, x_start + FADE_IN)
     n_steps = int(round(spec.solver.duration / spec.solver.time_step))
     travel = spec.solver.speed * spec.solver.duration

@@ -168,9 +168,7 @@ def run_overrides(spec, disturbance: Disturbance) -> tuple[dict, float]:
     x0 = defect_region_start(spec) + 0.5 * disturbance.length + 1.0
     kink = {"kind": "lateral_kink", "rails": "both", "position": x0, "length": disturbance.length,
             "amplitude": disturbance.amplitude}
-    g = spec.vehicle.geometry
-    length_vehicle = 2.0 * (g.half_bogie_distance + g.half_wheelbase)
-    after = x0 + 0.5 * disturbance.length + length_vehicle
+    after = x0 + 0.5 * disturbance.length + spec.vehicle.geometry.wheelset_span
     changes = {"excitation": {"irregularity": {"kind": "none"}, "defects": [kink]},
                "solver": {"duration": disturbance.duration, "settling_time": 0.0}}
     if disturbance.time_step:

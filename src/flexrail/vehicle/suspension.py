@@ -42,10 +42,9 @@ class VehicleGeometry:
     @classmethod
     def from_spec(cls, vehicle: VehicleSpec) -> "VehicleGeometry":
         g = vehicle.geometry
-        lc, lt = g.half_bogie_distance, g.half_wheelbase
         return cls(
-            wheelset_x=np.array([lc + lt, lc - lt, -lc + lt, -lc - lt]),
-            bogie_x=np.array([lc, -lc]),
+            wheelset_x=g.wheelset_x,
+            bogie_x=np.array([g.half_bogie_distance, -g.half_bogie_distance]),
             secondary_on_car_z=g.carbody_above_secondary,
             secondary_on_bogie_z=g.secondary_below_bogie,
             primary_on_bogie_z=g.bogie_above_wheelset,
