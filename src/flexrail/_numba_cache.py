@@ -68,6 +68,20 @@ LOCATORS = ("flexrail._numba_locator.FlexrailLocator,UserProvidedCacheLocator,In
 SHIPPED = "_kernels"  # package folder of the cache compiled at install (setup.py)
 
 
+def _has_time_loop(folder: Path) -> bool:
+    """``folder`` (a flexrail kernel cache) holds the time loop's index: the kernels were compiled there."""
+    return any((folder / "solver" / "kernel").glob("kernel.run_chunk-*.nbi"))
+
+
+def time_loop_cached() -> bool | None:
+    """Whether flexrail's kernel cache of this process holds the time loop, told without importing Numba;
+    None when flexrail's locator is not in use (a ``NUMBA_CACHE_DIR`` of one's own)."""
+    root = os.environ.get("FLEXRAIL_NUMBA_DIR")
+    if not root or os.environ.get("NUMBA_CACHE_DIR") != str(Path(root).parent):
+        return None
+    return _has_time_loop(Path(root))
+
+
 def install_shipped(stamp: str, target: Path, shipped_root: Path | None = None) -> bool:
     """Copy the kernel cache shipped in the package for these sources (``flexrail/_kernels/<stamp>``) into
     ``target`` unless it holds the time loop's index already; True when it copied."""
@@ -75,7 +89,7 @@ def install_shipped(stamp: str, target: Path, shipped_root: Path | None = None) 
 
     root = Path(__file__).resolve().parent / SHIPPED if shipped_root is None else Path(shipped_root)
     shipped = root / stamp
-    if not shipped.is_dir() or any((target / "solver" / "kernel").glob("kernel.run_chunk-*.nbi")):
+    if not shipped.is_dir() or _has_time_loop(target):
         return False
     try:
         shutil.copytree(shipped, target, dirs_exist_ok=True)

@@ -124,6 +124,34 @@ def test_cached_roots_equal_a_fresh_search(cache_dir):
     assert np.array_equal(cache.load(entry, Roots).alpha, fresh)
 
 
+def test_cached_step_checks_equal_a_fresh_check(cache_dir, monkeypatch):
+    # the time-step checks (track radius with the contact springs, the rail head's Maxwell radius) are
+    # pure functions of the track spec, the springs and the step: a later process loads them
+    from flexrail.solver import stability as ST
+
+    sim = B.build_simulation(load_config(overrides=["solver.duration=0.001"]))
+
+    def check():
+        ST._track_check.cache_clear()
+        ST._maxwell_head_radius.cache_clear()
+        return ST.check_time_step(sim), ST.lateral_creep_bound(sim, ST.contact_coupling(sim), 1.2e-4)
+
+    monkeypatch.setenv("FLEXRAIL_CACHE_DIR", "")  # cache off: computed
+    fresh = check()
+    monkeypatch.setenv("FLEXRAIL_CACHE_DIR", str(cache_dir))
+    first = check()  # computed and stored
+    entries = _entries(cache_dir, "step")
+    assert len(entries) >= 3  # the track check, the head radius at 1e-4 s and at the steps of the 1.2e-4 s bisection
+    calls = []
+    monkeypatch.setattr(ST, "maxwell_head_radius", lambda *a: calls.append(a) or 0.0)
+    monkeypatch.setattr(ST, "_track_check_built", lambda *a: calls.append(a) or (True, 1.0e5, 1.0))
+    loaded = check()  # every entry from disk: nothing computed
+    assert calls == [] and first == fresh and loaded == fresh
+    for e in entries:
+        e.write_bytes(b"garbage")  # rebuilt, here by the patched functions: so the entries were used
+    assert check() != fresh and calls
+
+
 def test_cached_random_irregularity_equals_the_series(cache_dir):
     from flexrail.excitation.rails import irregularity_components, random_components
     from flexrail.excitation.sampling import components_on_grid

@@ -51,8 +51,13 @@ def _assert_bit_identical(a: xr.Dataset, b: xr.Dataset) -> None:
             assert np.array_equal(va.view(np.uint64), vb.view(np.uint64)), name  # every bit, NaN included
 
 
+@pytest.mark.parametrize("write_bytes", [None, 1, 600_000])  # rows gathered: all, one chunk per write, some chunks
 @pytest.mark.parametrize("channels", [None, '["wheel_rail_vertical_force", "creep_force", "bending_coordinate"]'])
-def test_streamed_results_equal_the_whole_record(tmp_path, channels):
+def test_streamed_results_equal_the_whole_record(tmp_path, channels, write_bytes, monkeypatch):
+    if write_bytes is not None:
+        from flexrail.results import store
+
+        monkeypatch.setattr(store, "WRITE_BYTES", write_bytes)
     overrides = BASE + ([f"output.channels={channels}"] if channels else [])
     spec = load_config(overrides=overrides)
     ref = _whole_record(spec)

@@ -34,3 +34,24 @@ def test_the_index_path_is_where_numba_writes_its_cache(tmp_path):
         print(before, os.path.isfile(index))
     """, tmp_path / "numba", tmp_path)
     assert out == "False True"
+
+
+def test_the_folder_look_finds_the_index_numba_would_write(tmp_path):
+    # with flexrail's own cache folder, kernels_cached looks for the time loop's index by a file pattern
+    # instead of importing the kernels (a sweep's driver asks it); the index Numba names for run_chunk must
+    # match that pattern, and the look must go from False to True when that file appears
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "FLEXRAIL_"))}
+    env["FLEXRAIL_CACHE_DIR"] = str(tmp_path / "cache")
+    proc = subprocess.run([sys.executable, "-c", textwrap.dedent("""
+        import os
+        from pathlib import Path
+        from flexrail.solver.compiled import kernels_cached
+        before = kernels_cached()
+        from flexrail.solver.kernel import run_chunk
+        index = Path(run_chunk._cache._cache_file._index_path)
+        index.parent.mkdir(parents=True, exist_ok=True)
+        index.write_bytes(b"")
+        print(before, kernels_cached(), index.is_relative_to(os.environ["FLEXRAIL_NUMBA_DIR"]))
+    """)], env=env, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "False True True"

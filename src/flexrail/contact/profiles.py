@@ -17,12 +17,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from flexrail.errors import ProfileError
+
+if TYPE_CHECKING:
+    from scipy.interpolate import CubicSpline
 
 #: Sample spacing of the built-in profiles [m].
 SAMPLE_STEP = 5e-5
@@ -38,7 +40,7 @@ class Profile:
     z: np.ndarray                  # (n,) wheel: radius increment [m]; rail: depth below crown [m]
     flange_back: float = 0.070     # wheel only: taping line to flange back [m]
     description: str = ""
-    _spline: CubicSpline = field(init=False, repr=False, compare=False)
+    _spline: "CubicSpline" = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.kind not in ("wheel", "rail"):
@@ -48,6 +50,8 @@ class Profile:
             raise ProfileError(f"profile {self.name!r}: y must be 1-D, strictly increasing, >= 4 points")
         object.__setattr__(self, "y", y)
         object.__setattr__(self, "z", z)
+        from scipy.interpolate import CubicSpline  # here: a run from a cached contact table needs no profile
+
         object.__setattr__(self, "_spline", CubicSpline(y, z))
 
     def height(self, y: np.ndarray | float) -> np.ndarray:

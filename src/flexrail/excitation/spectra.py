@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
-from scipy.integrate import quad
 
 from flexrail.config.excitation import SPECTRUM_NAMES
 from flexrail.errors import ConfigError
@@ -106,6 +105,8 @@ class Spectrum:
 
     def band_variance(self, component: str, band: tuple[float, float]) -> float:
         """Integral of S(f) over the wavelength band (lambda_min, lambda_max) [m^2] (scipy quad)."""
+        from scipy.integrate import quad  # here, not at the top: a run never needs it (0.3 s of import)
+
         lam_min, lam_max = band
         lo, hi = 1.0 / lam_max, 1.0 / lam_min
         pts = [p for p in self.breakpoints.get(component, ()) if lo < p < hi]

@@ -30,6 +30,7 @@ from flexrail.results.io import ENGINE, _umask
 from flexrail.results.track_channels import TrackChannels
 
 CHUNK_BYTES = 1 << 18  # [B] target size of one HDF5 chunk of a variable (the last chunk is padded)
+WRITE_BYTES = 1 << 24  # [B] kept rows gathered before one append to the netCDF file (a bound, not a growth)
 
 
 class _Layout:
@@ -118,6 +119,8 @@ class NetCDFSink:
         self.n = 0
         self._file = None
         self.stats = _Stats()
+        self._pending: list[tuple[np.ndarray, np.ndarray, dict[str, Variable]]] = []
+        self._pending_bytes = 0
 
     def __enter__(self) -> NetCDFSink:
         import h5netcdf
@@ -140,20 +143,36 @@ class NetCDFSink:
         self.append_variables(*got)
 
     def append_variables(self, t: np.ndarray, distance: np.ndarray, variables: dict[str, Variable]) -> None:
-        """Append kept rows given as their times, distances and variables."""
+        """Append kept rows given as their times, distances and variables.
+
+        The rows are copied (they may be views of the time loop's reused buffer) and gathered up to
+        :data:`WRITE_BYTES`, then appended in one go: each append to an HDF5 variable costs about a
+        millisecond whatever its size, which at one append per chunk of steps was 10 % of a run."""
+        self.stats.add(variables)
+        self._pending.append((t.copy(), distance.copy(), {k: v.data.copy() for k, v in variables.items()}))
+        self._pending_bytes += t.nbytes + sum(v.data.nbytes for v in variables.values())
+        if self._pending_bytes >= WRITE_BYTES:
+            self._write_pending()
+
+    def _write_pending(self) -> None:
+        if not self._pending:
+            return
+        t = np.concatenate([p[0] for p in self._pending])
         a, b = self.n, self.n + t.size
         f = self._file
         f.resize_dimension("time", b)
         f["time"][a:b] = t
-        f["distance"][a:b] = distance
-        for name, var in variables.items():
-            f[name][a:b] = var.data
-        self.stats.add(variables)
+        f["distance"][a:b] = np.concatenate([p[1] for p in self._pending])
+        for name in self._pending[0][2]:
+            f[name][a:b] = np.concatenate([p[2][name] for p in self._pending])
+        self._pending, self._pending_bytes = [], 0
         self.n = b
 
     def __exit__(self, exc_type, exc, tb) -> None:
         try:
             if self._file is not None:
+                if exc_type is None:
+                    self._write_pending()
                 self._file.close()
             if exc_type is None:
                 os.chmod(self.tmp, 0o666 & ~_umask())  # mkstemp makes 0600

@@ -15,7 +15,13 @@ FIRST_RUN_MESSAGE = ("flexrail: first run of this flexrail version: compiling th
 
 def kernels_cached() -> bool | None:
     """True if the time loop (``solver.kernel.run_chunk``) has an entry in its Numba cache, False if
-    it has none, None if that cannot be told (a Numba without the cache layout this reads)."""
+    it has none, None if that cannot be told (a Numba without the cache layout this reads). With flexrail's
+    cache folder this is a look at the folder (no import of Numba or the kernels: a sweep's driver asks it)."""
+    from flexrail._numba_cache import time_loop_cached
+
+    known = time_loop_cached()
+    if known is not None:
+        return known
     from flexrail.solver.kernel import run_chunk
 
     try:

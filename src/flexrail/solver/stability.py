@@ -19,8 +19,9 @@ Hertz spring k_H = 1.5 P0^(1/3) / G and on the series spring k_s of its lateral 
   (c = f11 / v) and for the direct part (f22 / v) / (1 + tau/dt) of the relaxed lateral force,
   with mu_w the wheel's mobility at the contact (rigid DOFs and bending modes).
 
-The run is refused when either part is unstable at the requested step. The track part costs
-about 1 s and is cached per track spec and step.
+The run is refused when either part is unstable at the requested step. The track part and the
+rail head's radius cost about 0.5 s together; both are pure functions of the track spec, the
+contact springs and the step, cached in the process and on disk (flexrail.cache, kind ``step``).
 """
 
 from __future__ import annotations
@@ -112,12 +113,38 @@ def _head_modes(track) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(om), np.concatenate(g)
 
 
+class _TrackChecked(NamedTuple):
+    """:func:`_track_check`'s result as stored in the set-up cache."""
+
+    stable: bool
+    omega: float
+    bound: float
+
+
+class _Radius(NamedTuple):
+    """:func:`_maxwell_head_radius`'s result as stored in the set-up cache."""
+
+    radius: float
+
+
+def _on_disk(name: str, cls, build, *inputs):
+    """``build()`` (a ``cls``) through the set-up cache, keyed by ``name``, the inputs and the sources of
+    the track, solver and configuration code."""
+    from flexrail import cache
+
+    key = cache.entry_key("step", ("track", "solver", "config"), name, *map(repr, inputs))
+    return cache.cached("step", key, cls, build)
+
+
 @lru_cache(maxsize=16)
 def _maxwell_head_radius(track_json: str, k_s: float, c: float, dt: float) -> float:
-    from flexrail.solver.build import _track
+    def build() -> _Radius:
+        from flexrail.solver.build import _track
 
-    omega, g = _head_modes(_track(track_json))
-    return maxwell_head_radius(omega, g, k_s, c, dt)
+        omega, g = _head_modes(_track(track_json))
+        return _Radius(maxwell_head_radius(omega, g, k_s, c, dt))
+
+    return _on_disk("maxwell_head_radius", _Radius, build, track_json, k_s, c, dt).radius
 
 
 def maxwell_head_radius(omega: np.ndarray, g: np.ndarray, k_s: float, c: float, dt: float) -> float:
@@ -187,7 +214,15 @@ def vehicle_omega_max(sim, k_h: float) -> float:
 
 @lru_cache(maxsize=16)
 def _track_check(track_json: str, wheelset_x: tuple, k_h: float, k_s: float, dt: float) -> tuple[bool, float, float]:
-    """(stable, omega with contact, estimated dt bound) of the track at step dt with the contact springs.
+    """(stable, omega with contact, estimated dt bound) of the track at step dt with the contact springs."""
+    def build() -> _TrackChecked:
+        return _TrackChecked(*_track_check_built(track_json, wheelset_x, k_h, k_s, dt))
+
+    return tuple(_on_disk("track_check", _TrackChecked, build, track_json, wheelset_x, k_h, k_s, dt))
+
+
+def _track_check_built(track_json: str, wheelset_x: tuple, k_h: float, k_s: float, dt: float) -> tuple[bool, float, float]:
+    """:func:`_track_check` computed.
 
     The contact springs raise the highest frequency from omega_max to omega_c (Lanczos on the
     kernel); the track is then checked at the equivalent step dt * omega_c / omega_max by the

@@ -48,9 +48,10 @@ def _client(client, workers: int | None, scheduler: str | None, warm_config: str
         with Client(scheduler) as c:
             yield c
         return
+    from flexrail.solver.compiled import kernels_cached
     from flexrail.sweep.worker import warm_kernels
 
-    if warm_config is not None:
+    if warm_config is not None and not kernels_cached():
         warm_kernels(warm_config)  # fills the on-disk Numba cache once, so the workers only load it
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster:
         with Client(cluster) as c:

@@ -149,5 +149,6 @@ def highest_frequency_with_contact(model: TrackModel, contact_stiffness: float, 
         return -acc * sqrt_m
 
     op = scipy.sparse.linalg.LinearOperator((model.n_dof, model.n_dof), matvec=matvec, dtype=float)
-    lam = scipy.sparse.linalg.eigsh(op, k=1, which="LA", tol=1e-8, return_eigenvectors=False)
+    v0 = np.random.default_rng(0).standard_normal(model.n_dof)  # ARPACK's own start is random: the same answer each time
+    lam = scipy.sparse.linalg.eigsh(op, k=1, which="LA", tol=1e-8, v0=v0, return_eigenvectors=False)
     return math.sqrt(float(lam[0]))
