@@ -21,8 +21,10 @@ Reports, in one process on one core:
   start-up and set-up time of a 0.5 s run, and the peak RSS of both runs (os.wait4);
 * the first-run compile time: ``flexrail run`` of 0.2 s in a fresh subprocess with an empty
   NUMBA_CACHE_DIR and an empty set-up cache (benches/bench_compile.py has the per-function table);
-* the Monte Carlo throughput: a sweep of 16 cases of 0.2 s (seeds 1-16) on 2 Dask workers against
-  1 worker, as cases per wall minute and their ratio (``flexrail sweep``, docs/studies.md).
+* the Monte Carlo throughput: a sweep of 16 cases (seeds 1-16) on 2 Dask workers against 1 worker,
+  as cases per wall minute and the ratio of the wall times (``flexrail sweep``, docs/studies.md), for
+  cases of 0.2 s (the issue's case; the sweep's fixed cost of processes, imports and the Dask
+  cluster dominates) and of 2 s (a case's own work dominates).
 Timings are reported, never asserted.
 """
 
@@ -172,13 +174,15 @@ STUDY = textwrap.dedent("""
 """)
 
 
-def sweep_throughput(n_cases: int = 16) -> dict:
-    """16 cases on 1 and on 2 local Dask workers: cases per wall minute and the speed-up ratio."""
-    out = {}
+def sweep_throughput(n_cases: int = 16, duration: float = 0.2) -> dict:
+    """``n_cases`` cases of ``duration`` s on 1 and on 2 local Dask workers: cases per wall minute, the ratio
+    of the wall times (2 workers / 1) and the speed-up (its inverse)."""
+    out = {"duration_s": duration, "cases": n_cases}
     with tempfile.TemporaryDirectory() as tmp:
         study = os.path.join(tmp, "study.toml")
         with open(study, "w") as fh:
-            fh.write(STUDY.replace("seeds = 16", f"seeds = {n_cases}"))
+            fh.write(STUDY.replace("seeds = 16", f"seeds = {n_cases}").replace("solver.duration=0.2",
+                                                                                f"solver.duration={duration}"))
         for workers in (1, 2):
             cmd = [sys.executable, "-m", "flexrail.cli.main", "sweep", study, "-o", os.path.join(tmp, f"w{workers}"),
                    "--workers", str(workers), "--no-plots", "--quiet"]
@@ -186,7 +190,8 @@ def sweep_throughput(n_cases: int = 16) -> dict:
             subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
             wall = time.perf_counter() - t0
             out[f"workers_{workers}"] = {"wall_s": wall, "cases_per_minute": 60 * n_cases / wall}
-    out["ratio_2_over_1"] = out["workers_1"]["wall_s"] / out["workers_2"]["wall_s"]
+    out["time_ratio_2_over_1"] = out["workers_2"]["wall_s"] / out["workers_1"]["wall_s"]
+    out["speedup_2_over_1"] = 1.0 / out["time_ratio_2_over_1"]
     out["cores"] = os.cpu_count()
     return out
 
@@ -197,7 +202,7 @@ def main() -> None:
     parser.add_argument("--json", help="write the results as JSON here")
     parser.add_argument("--skip-loop", action="store_true", help="skip the in-process loop and NumPy timings")
     parser.add_argument("--skip-compile", action="store_true", help="skip the cold-cache compile measurement (~1 min)")
-    parser.add_argument("--skip-sweep", action="store_true", help="skip the Monte Carlo throughput (~2-4 min)")
+    parser.add_argument("--skip-sweep", action="store_true", help="skip the Monte Carlo throughput (~2-3 min)")
     parser.add_argument("--skip-accuracy", action="store_true", help="skip the accuracy runs (~2 min)")
     args = parser.parse_args()
     results = {}
@@ -205,7 +210,7 @@ def main() -> None:
         results["compile"] = compile_time()
     results["end_to_end"] = end_to_end()
     if not args.skip_sweep:
-        results["sweep_throughput"] = sweep_throughput()
+        results["sweep_throughput"] = [sweep_throughput(duration=d) for d in (0.2, 2.0)]
     _print_extra(results)
     if args.skip_loop:
         if args.json:
@@ -258,11 +263,11 @@ def _print_extra(r: dict) -> None:
     print(f"flexrail run end to end: marginal RTF {e['marginal_rtf']:.3f} (0.5 s: {s['wall_s']:.1f} s wall, "
           f"4.5 s: {l_['wall_s']:.1f} s wall), fixed cost per run {e['fixed_cost_s']:.1f} s; "
           f"peak RSS {s['peak_rss_mb']:.0f} / {l_['peak_rss_mb']:.0f} MB")
-    if "sweep_throughput" in r:
-        w = r["sweep_throughput"]
-        print(f"Monte Carlo, 16 cases of 0.2 s: 1 worker {w['workers_1']['wall_s']:.1f} s "
+    for w in r.get("sweep_throughput", []):
+        print(f"Monte Carlo, {w['cases']} cases of {w['duration_s']:g} s: 1 worker {w['workers_1']['wall_s']:.1f} s "
               f"({w['workers_1']['cases_per_minute']:.1f} cases/min), 2 workers {w['workers_2']['wall_s']:.1f} s "
-              f"({w['workers_2']['cases_per_minute']:.1f} cases/min): ratio {w['ratio_2_over_1']:.2f} on {w['cores']} cores")
+              f"({w['workers_2']['cases_per_minute']:.1f} cases/min): time ratio {w['time_ratio_2_over_1']:.2f} "
+              f"(speed-up {w['speedup_2_over_1']:.2f}) on {w['cores']} cores")
 
 
 if __name__ == "__main__":

@@ -104,21 +104,27 @@ def solve_harmonic(sys: BlochSystem, omega: float, loads) -> np.ndarray:
 
 
 def to_state(model: TrackModel, sys: BlochSystem, solution: np.ndarray) -> np.ndarray:
-    """Real state vector ``q`` (n_dof,) from group solutions (Ns, m) of one load case."""
+    """Real state vector ``q`` (n_dof,) from group solutions (Ns, m) of one load case: a rail mode pair
+    (a_n, b_n) is ((c_+n + c_-n)/sqrt 2, Re i (c_+n - c_-n)/sqrt 2), a foundation DOF row the inverse
+    DFT of its cell column."""
     ns = model.n_sleepers
     q = np.zeros(model.n_dof)
-    coef: dict[tuple[int, int], complex] = {}
-    for r in range(ns):
-        for col in np.nonzero(sys.beam[r] >= 0)[0]:
-            coef[(int(sys.beam[r, col]), int(sys.n[r, col]))] = solution[r, col]
+    on = sys.beam >= 0
+    beam, n, value = sys.beam[on], sys.n[on], solution[on]
+    width = int(np.max(model.beam_n)) + 1
+    plus = np.zeros((6, width), complex)  # c_+n of each beam (n = 0 in both)
+    minus = np.zeros((6, width), complex)
+    up, down = n >= 0, n <= 0
+    plus[beam[up], n[up]] = value[up]
+    minus[beam[down], -n[down]] = value[down]
+    root2 = np.sqrt(2.0)
     for b in range(6):
         o = int(model.beam_offset[b])
         nb = int(model.beam_n[b])
-        q[o] = coef[(b, 0)].real
-        for n in range(1, nb + 1):
-            cp, cm = coef[(b, n)], coef[(b, -n)]
-            q[o + n] = ((cp + cm) / np.sqrt(2.0)).real
-            q[o + nb + n] = (1j * (cp - cm) / np.sqrt(2.0)).real
+        cp, cm = plus[b, 1: nb + 1], minus[b, 1: nb + 1]
+        q[o] = plus[b, 0].real
+        q[o + 1: o + nb + 1] = ((cp + cm) / root2).real
+        q[o + nb + 1: o + 2 * nb + 1] = (1j * (cp - cm) / root2).real
     n_rail = sys.mass.shape[1] - 5
     for c in range(5):
         cells = ns * np.fft.ifft(solution[:, n_rail + c])
