@@ -1,0 +1,305 @@
+"""Design experiment for issue 12 (not part of flexrail; NumPy, slow): can the track take a longer step if it is
+advanced exactly? Reported, never asserted; numbers in docs/validation/performance.md (session 6).
+
+    python benches/bench_exact_step.py [--substeps N] [--wheel-hold] DT [DT ...]
+
+The track bench of benches/bench_track.py (8 wheels, 925 kg, 65 kN, Hertz linearised at
+65 kN, the left-out modes: the vertical pads in series with A_r, the wheel loads' field at the pads, the pads'
+field at the wheels, R(0) in series with the contact, wheel on wheel) with the linear track advanced exactly
+per Bloch group (exp(A h), first-order hold of the inputs: the forces on the rail members and the wheel
+loads' left-out field at the pads) and the contact solved implicitly each step (8 x 8), the wheels by the
+average-acceleration rule. Lines fs, 2fs: bench_track._amplitude, mean over the 8 wheels, from 0.2 s of 0.6 s."""
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import bench_track as BT  # noqa: E402
+from flexrail.config import load_config
+from flexrail.track import build_track
+from flexrail.track.bloch import bloch_system
+from flexrail.track.foundation import cell_elements
+from flexrail.track.residual import wheel_weights
+
+spec = load_config(preset="zhong2014").track
+model = build_track(spec)
+S = bloch_system(model)
+ns, m = S.g.shape
+names = cell_elements(spec).names
+pads = [i for i, nm in enumerate(names) if nm.startswith("pad_vertical")]  # left rail, right rail
+kp, cp = model.el_stiffness[pads], model.el_damping[pads]
+a_res = model.res_pad[0].real.copy()  # (Ns,) vertical
+mass = np.where(S.real, S.mass, 1.0)
+minv = 1.0 / mass
+n_rail = m - 5
+t = np.zeros((ns, model.el_stiffness.size, m), dtype=complex)
+phase = np.exp(2j * np.pi * np.arange(ns) / ns)
+for r in range(ns):
+    cols = S.beam[r, :n_rail] >= 0
+    t[r, :, :n_rail][:, cols] = model.el_seat[:, S.beam[r, :n_rail][cols]] * S.g[r, :n_rail][cols]
+    t[r, :, n_rail:] = model.el_cell + model.el_next * phase[r]
+Tp = t[:, pads, :]  # (Ns, 2, m)
+TpH = np.conj(np.transpose(Tp, (0, 2, 1)))
+Kp = S.stiffness - ns * TpH @ (kp[None, :, None] * Tp)
+Cp = S.damping - ns * TpH @ (cp[None, :, None] * Tp)
+v = BT.SPEED
+P0 = BT.LOAD
+mw = BT.WHEEL_MASS
+kh = 1.5 * P0 ** (1 / 3) / BT.G_HERTZ
+wx0, wr = BT.car()
+nw = wx0.size
+R0 = model.residual[0]
+WF = BT.wheel_flex(model, wx0, wr)
+L = model.ring_length
+ubuf = np.zeros((3, ns), complex)
+
+
+def U_of(x):
+    """U_r(x) (Ns,) of the vertical family: (u_r + conj(u_-r)) / 2 from the kernel's table."""
+    wheel_weights(model, x % L, ubuf)
+    u = ubuf[0]
+    return 0.5 * (u + np.conj(u[(-np.arange(ns)) % ns]))
+
+
+def fvec(x, b, sign):
+    return np.where(S.beam == b, S.g * np.exp(sign * 1j * S.k * x), 0.0)
+
+
+def inputs(x, P):
+    """(f (Ns, m), D (Ns, 2)) for wheel loads P at positions x."""
+    f = np.zeros((ns, m), complex)
+    D = np.zeros((ns, 2), complex)
+    for w in range(nw):
+        f += P[w] * fvec(x[w] % L, 3 * wr[w], -1)
+        D[:, wr[w]] += P[w] * np.conj(U_of(x[w]))
+    return f, D
+
+
+def unit_inputs(x):
+    out = []
+    for w in range(nw):
+        D = np.zeros((ns, 2), complex)
+        D[:, wr[w]] = np.conj(U_of(x[w]))
+        out.append(np.concatenate([fvec(x[w] % L, 3 * wr[w], -1), D], axis=1))
+    return out  # per wheel (Ns, m + 2)
+
+
+def outputs(x):
+    """per wheel: (weights on q (Ns, m), weights on F (Ns, 2)): kept deflection + pads' left-out field."""
+    out = []
+    for w in range(nw):
+        oq = fvec(x[w] % L, 3 * wr[w], +1)
+        oF = np.zeros((ns, 2), complex)
+        oF[:, wr[w]] = -ns * U_of(x[w])
+        out.append((oq, oF))
+    return out
+
+
+def system():
+    n = 2 * m + 2
+    A = np.zeros((ns, n, n), complex)
+    B = np.zeros((ns, n, m + 2), complex)
+    for r in range(ns):
+        a = a_res[r]
+        A[r, :m, m:2 * m] = np.eye(m)
+        # F = (Y + cp D) / (cp a): the rail sees -Ns Tp^H F
+        A[r, m:2 * m, :m] = -minv[r][:, None] * Kp[r]
+        A[r, m:2 * m, m:2 * m] = -minv[r][:, None] * Cp[r]
+        A[r, m:2 * m, 2 * m:] = -minv[r][:, None] * (ns * TpH[r] / (cp * a)[None, :])
+        B[r, m:2 * m, :m] = np.diag(minv[r])
+        B[r, m:2 * m, m:] = -minv[r][:, None] * (ns * TpH[r] * (1.0 / a))  # cp D / (cp a) = D / a
+        A[r, 2 * m:, :m] = kp[:, None] * Tp[r]
+        A[r, 2 * m:, m:2 * m] = cp[:, None] * Tp[r]
+        A[r, 2 * m:, 2 * m:] = np.diag(-(1.0 + kp * a) / (cp * a))
+        B[r, 2 * m:, m:] = np.diag(np.full(2, -1.0 / a))
+    return A, B
+
+
+def F_of(X, D):
+    m2 = 2 * m
+    a = a_res[:, None]
+    return (X[:, m2:] + cp[None, :] * D) / (cp[None, :] * a)
+
+
+def static(x):
+    """Static state for P0 at x: (K' + Ns Tp^H k/(1+ka) Tp) q = f - Ns Tp^H k/(1+ka) D."""
+    f, D = inputs(x, np.full(nw, P0))
+    X = np.zeros((ns, 2 * m + 2), complex)
+    for r in range(ns):
+        kk = kp / (1.0 + kp * a_res[r])
+        Kt = Kp[r] + ns * TpH[r] @ (kk[:, None] * Tp[r])
+        q = np.linalg.solve(Kt, f[r] - ns * TpH[r] @ (kk * D[r]))
+        F = kk * (Tp[r] @ q + D[r])
+        X[r, :m] = q
+        X[r, 2 * m:] = cp * a_res[r] * F - cp * D[r]
+    return X, D
+
+
+def deflection(X, D, x, P):
+    F = F_of(X, D)
+    out = outputs(x)
+    w = np.array([np.sum(oq * X[:, :m]).real + np.sum(oF * F).real for oq, oF in out])
+    return w + R0 * P + WF @ P
+
+
+def step_matrices(A, B, h):
+    """Per group: x_{n+1} = phi x_n + (ga - gb) u_n + gb u_{n+1} for inputs linear within the step (Van Loan:
+    the exponential of [[A h, B h, 0], [0, 0, I], [0, 0, 0]])."""
+    n, p = A.shape[1], B.shape[2]
+    phi = np.empty((ns, n, n), complex)
+    ga = np.empty((ns, n, p), complex)
+    gb = np.empty((ns, n, p), complex)
+    for r in range(ns):
+        Z = np.zeros((n + 2 * p, n + 2 * p), complex)
+        Z[:n, :n] = A[r] * h
+        Z[:n, n:n + p] = B[r] * h
+        Z[n:n + p, n + p:] = np.eye(p)
+        E = scipy.linalg.expm(Z)
+        phi[r], ga[r], gb[r] = E[:n, :n], E[:n, n:n + p], E[:n, n + p:]
+    return phi, ga, gb
+
+
+def run(h, seconds):
+    if SUB > 1:
+        return run_sub(h, seconds)
+    A, B = system()
+    phi, ga, gb = step_matrices(A, B, h)
+    x = wx0.copy()
+    X, D = static(x)
+    P = np.full(nw, P0)
+    w0 = deflection(X, D, x, P)
+    z = w0 + P0 / kh
+    vz = np.zeros(nw)
+    az = np.zeros(nw)
+    f, D = inputs(x, P)
+    u = np.concatenate([f, D], axis=1)
+    steps = round(seconds / h)
+    rec = np.empty((steps, nw))
+    for i in range(steps):
+        xn = x + v * h
+        ui = unit_inputs(xn)
+        out = outputs(xn)
+        Xs = np.einsum("rij,rj->ri", phi, X) + np.einsum("rij,rj->ri", ga - gb, u)
+        # deflection at the new positions: from Xs (inputs of step n+1 zero) plus the response to P_{n+1}
+        zeroD = np.zeros((ns, 2), complex)
+        wstar = np.array([np.sum(oq * Xs[:, :m]).real + np.sum(oF * F_of(Xs, zeroD)).real for oq, oF in out])
+        Cm = np.zeros((nw, nw))
+        for j in range(nw):
+            G = np.einsum("rij,rj->ri", gb, ui[j])
+            Dj = ui[j][:, m:]
+            Fj = F_of(G, Dj)
+            for w in range(nw):
+                oq, oF = out[w]
+                Cm[w, j] = np.sum(oq * G[:, :m]).real + np.sum(oF * Fj).real
+        Cm += R0 * np.eye(nw) + WF
+        if FOH_WHEEL:  # the wheel exact for a force linear within the step (the track's hold)
+            zstar = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (3 * mw) * P
+            a = h * h / (6 * mw)
+        else:
+            zstar = z + h * vz + 0.25 * h * h * az + 0.25 * h * h * P0 / mw
+            a = 0.25 * h * h / mw
+        Pn = np.linalg.solve(np.eye(nw) / kh + a * np.eye(nw) + Cm, zstar - wstar)
+        un = sum(Pn[j] * ui[j] for j in range(nw))
+        X = Xs + np.einsum("rij,rj->ri", gb, un)
+        azn = (P0 - Pn) / mw
+        if FOH_WHEEL:
+            z = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (6 * mw) * (2 * P + Pn)
+            vz = vz + h * P0 / mw - 0.5 * h / mw * (P + Pn)
+        else:
+            z = z + h * vz + 0.25 * h * h * (az + azn)
+            vz = vz + 0.5 * h * (az + azn)
+        az, P, u, x = azn, Pn, un, xn
+        rec[i] = P
+    return rec
+
+
+def run_sub(h, seconds):
+    """SUB track sub-steps of h/SUB per contact step; the inputs at the sub-step positions, the wheel loads
+    linear within the step (P_n -> P_{n+1}), so the contact solve stays one 8 x 8 system per step."""
+    A, B = system()
+    hs = h / SUB
+    phi, ga, gb = step_matrices(A, B, hs)
+    x = wx0.copy()
+    X, D = static(x)
+    P = np.full(nw, P0)
+    w0 = deflection(X, D, x, P)
+    z = w0 + P0 / kh
+    vz = np.zeros(nw)
+    steps = round(seconds / h)
+    rec = np.empty((steps, nw))
+    ui_prev = unit_inputs(x)
+    for i in range(steps):
+        # track state after the step = Xs (from P_n terms) + sum_j P_{n+1,j} * Gj  (linear in P_{n+1})
+        Xs = X.copy()
+        Gs = [np.zeros_like(X) for _ in range(nw)]
+        xa = x.copy()
+        ua = ui_prev
+        for k in range(SUB):
+            xb = x + v * hs * (k + 1)
+            ub = unit_inputs(xb)
+            wa, wb = 1 - k / SUB, 1 - (k + 1) / SUB  # weight of P_n at the sub-step ends (P_{n+1}: 1 - w)
+            # input at a: sum_j (wa P_n + (1-wa) P_{n+1}) ua_j; at b likewise
+            un_a = sum(P[j] * wa * ua[j] for j in range(nw))
+            un_b = sum(P[j] * wb * ub[j] for j in range(nw))
+            Xs = (np.einsum("rij,rj->ri", phi, Xs) + np.einsum("rij,rj->ri", ga - gb, un_a)
+                  + np.einsum("rij,rj->ri", gb, un_b))
+            for j in range(nw):
+                Gs[j] = (np.einsum("rij,rj->ri", phi, Gs[j]) + np.einsum("rij,rj->ri", ga - gb, (1 - wa) * ua[j])
+                         + np.einsum("rij,rj->ri", gb, (1 - wb) * ub[j]))
+            xa, ua = xb, ub
+        xn = xa
+        out = outputs(xn)
+        uin = ua
+        # the F direct term at the end: D_{n+1} = sum P_{n+1,j} D_j(xn)
+        zeroD = np.zeros((ns, 2), complex)
+        wstar = np.array([np.sum(oq * Xs[:, :m]).real + np.sum(oF * F_of(Xs, zeroD)).real for oq, oF in out])
+        Cm = np.zeros((nw, nw))
+        for j in range(nw):
+            Fj = F_of(Gs[j], uin[j][:, m:])
+            for w in range(nw):
+                oq, oF = out[w]
+                Cm[w, j] = np.sum(oq * Gs[j][:, :m]).real + np.sum(oF * Fj).real
+        Cm += R0 * np.eye(nw) + WF
+        zstar = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (3 * mw) * P
+        a = h * h / (6 * mw)
+        Pn = np.linalg.solve(np.eye(nw) / kh + a * np.eye(nw) + Cm, zstar - wstar)
+        X = Xs + sum(Pn[j] * Gs[j] for j in range(nw))
+        z = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (6 * mw) * (2 * P + Pn)
+        vz = vz + h * P0 / mw - 0.5 * h / mw * (P + Pn)
+        P, x, ui_prev = Pn, xn, uin
+        rec[i] = P
+    return rec
+
+
+FOH_WHEEL = False
+SUB = 1
+
+
+def main() -> None:
+    global FOH_WHEEL, SUB
+    parser = argparse.ArgumentParser(description="exact track step with an implicit contact: lines against dt")
+    parser.add_argument("dt", type=float, nargs="+", help="steps [s]; the last one is the reference (e.g. 2.5e-5)")
+    parser.add_argument("--substeps", type=int, default=1,
+                        help="track sub-steps per contact step (inputs at the sub-step positions, loads linear)")
+    parser.add_argument("--wheel-hold", action="store_true",
+                        help="the wheels exact for a load linear within the step (default: average acceleration)")
+    args = parser.parse_args()
+    FOH_WHEEL, SUB = args.wheel_hold, args.substeps
+    fs = v / spec.sleeper.spacing
+    rows = []
+    for h in args.dt:
+        t0 = time.time()
+        f = run(h, 0.6)
+        rows.append((h, [BT._amplitude(f[int(0.2 / h):], h, k * fs) for k in (1, 2)], time.time() - t0))
+    ref = rows[-1][1]
+    print("dt [s] | fs [N] | 2fs [N] | fs vs last | 2fs vs last | wall [s]")
+    for h, (a1, a2), wall in rows:
+        e1, e2 = 100 * (a1 / ref[0] - 1), 100 * (a2 / ref[1] - 1)
+        print(f"{h:g} | {a1:.2f} | {a2:.2f} | {e1:+.2f} % | {e2:+.2f} % | {wall:.0f}")
+
+
+if __name__ == "__main__":
+    main()
