@@ -162,17 +162,21 @@ def step_matrices(A, B, h):
     return phi, ga, gb
 
 
-def run(h, seconds):
-    if SUB > 1:
-        return run_sub(h, seconds)
+def start(h):
+    """Step matrices for h and the static state under the loads P0: (phi, ga, gb, x, X, P, z, vz)."""
     A, B = system()
     phi, ga, gb = step_matrices(A, B, h)
     x = wx0.copy()
     X, D = static(x)
     P = np.full(nw, P0)
-    w0 = deflection(X, D, x, P)
-    z = w0 + P0 / kh
-    vz = np.zeros(nw)
+    z = deflection(X, D, x, P) + P0 / kh
+    return phi, ga, gb, x, X, P, z, np.zeros(nw)
+
+
+def run(h, seconds):
+    if SUB > 1:
+        return run_sub(h, seconds)
+    phi, ga, gb, x, X, P, z, vz = start(h)
     az = np.zeros(nw)
     f, D = inputs(x, P)
     u = np.concatenate([f, D], axis=1)
@@ -219,15 +223,8 @@ def run(h, seconds):
 def run_sub(h, seconds):
     """SUB track sub-steps of h/SUB per contact step; the inputs at the sub-step positions, the wheel loads
     linear within the step (P_n -> P_{n+1}), so the contact solve stays one 8 x 8 system per step."""
-    A, B = system()
     hs = h / SUB
-    phi, ga, gb = step_matrices(A, B, hs)
-    x = wx0.copy()
-    X, D = static(x)
-    P = np.full(nw, P0)
-    w0 = deflection(X, D, x, P)
-    z = w0 + P0 / kh
-    vz = np.zeros(nw)
+    phi, ga, gb, x, X, P, z, vz = start(hs)
     steps = round(seconds / h)
     rec = np.empty((steps, nw))
     ui_prev = unit_inputs(x)
