@@ -2,6 +2,7 @@
 advanced exactly? Reported, never asserted; numbers in docs/validation/performance.md (session 6).
 
     python benches/bench_exact_step.py [--substeps N] [--wheel-hold] DT [DT ...]
+    python benches/bench_exact_step.py --cost     # the exact step's arithmetic per step, compiled
 
 The track bench of benches/bench_track.py (8 wheels, 925 kg, 65 kN, Hertz linearised at
 65 kN, the left-out modes: the vertical pads in series with A_r, the wheel loads' field at the pads, the pads'
@@ -271,6 +272,50 @@ def run_sub(h, seconds):
     return rec
 
 
+def arithmetic_cost() -> None:
+    """The exact step's arithmetic per step in the groups' eigenvectors, in a plain njit loop (random numbers):
+    a diagonal propagation of 36 states per group, two input transforms (36 x 14) and one output transform
+    (17 x 36), complex, for the 100 groups and for the 51 that the groups' Hermitian symmetry leaves."""
+    from numba import njit
+
+    @njit
+    def step(lam, xi, m1, m2, vq, un, un1, q, n_steps):
+        n_groups, n_states = xi.shape
+        for _ in range(n_steps):
+            for g in range(n_groups):
+                for i in range(n_states):
+                    acc = lam[g, i] * xi[g, i]
+                    for j in range(un.shape[1]):
+                        acc += m1[g, i, j] * un[g, j] + m2[g, i, j] * un1[g, j]
+                    xi[g, i] = acc
+                for o in range(vq.shape[1]):
+                    acc = 0j
+                    for i in range(n_states):
+                        acc += vq[g, o, i] * xi[g, i]
+                    q[g, o] = acc
+
+    rng = np.random.default_rng(0)
+
+    def c(*shape):
+        return (rng.standard_normal(shape) + 1j * rng.standard_normal(shape)) * 0.01
+
+    n_states, n_in, n_out = 36, 14, 17
+    for n_groups in (100, 51):
+        args = (c(n_groups, n_states), c(n_groups, n_states), c(n_groups, n_states, n_in), c(n_groups, n_states, n_in),
+                c(n_groups, n_out, n_states), c(n_groups, n_in), c(n_groups, n_in), c(n_groups, n_out))
+        step(*args, 2)
+        best = min(_timed(step, args, 2000) for _ in range(5))
+        macs = n_groups * (n_states * (1 + 2 * n_in) + n_out * n_states)
+        print(f"{n_groups} groups: {best * 1e6:.1f} us per step ({macs} complex multiply-adds, "
+              f"{best / macs * 1e9:.2f} ns each)")
+
+
+def _timed(step, args, n_steps):
+    t0 = time.perf_counter()
+    step(*args, n_steps)
+    return (time.perf_counter() - t0) / n_steps
+
+
 FOH_WHEEL = False
 SUB = 1
 
@@ -278,12 +323,17 @@ SUB = 1
 def main() -> None:
     global FOH_WHEEL, SUB
     parser = argparse.ArgumentParser(description="exact track step with an implicit contact: lines against dt")
-    parser.add_argument("dt", type=float, nargs="+", help="steps [s]; the last one is the reference (e.g. 2.5e-5)")
+    parser.add_argument("dt", type=float, nargs="*", help="steps [s]; the last one is the reference (e.g. 2.5e-5)")
+    parser.add_argument("--cost", action="store_true", help="time the exact step's arithmetic per step (njit)")
     parser.add_argument("--substeps", type=int, default=1,
                         help="track sub-steps per contact step (inputs at the sub-step positions, loads linear)")
     parser.add_argument("--wheel-hold", action="store_true",
                         help="the wheels exact for a load linear within the step (default: average acceleration)")
     args = parser.parse_args()
+    if args.cost:
+        arithmetic_cost()
+    if not args.dt:
+        return
     FOH_WHEEL, SUB = args.wheel_hold, args.substeps
     fs = v / spec.sleeper.spacing
     rows = []
