@@ -294,6 +294,31 @@ def arithmetic_cost() -> None:
                         acc += vq[g, o, i] * xi[g, i]
                     q[g, o] = acc
 
+    @njit(fastmath=True)
+    def step_split(lr, li, xr, xi, m1r, m1i, m2r, m2i, vr, vi, ur, ui, u1r, u1i, qr, qi, n_steps):
+        """The same with real and imaginary parts in separate arrays, the input matrices by columns, so the
+        rows of a group vectorise."""
+        n_groups, n_states = xr.shape
+        for _ in range(n_steps):
+            for g in range(n_groups):
+                for i in range(n_states):
+                    ar = lr[g, i] * xr[g, i] - li[g, i] * xi[g, i]
+                    xi[g, i] = lr[g, i] * xi[g, i] + li[g, i] * xr[g, i]
+                    xr[g, i] = ar
+                for j in range(ur.shape[1]):
+                    a, b, c, d = ur[g, j], ui[g, j], u1r[g, j], u1i[g, j]
+                    for i in range(n_states):
+                        xr[g, i] += m1r[g, j, i] * a - m1i[g, j, i] * b + m2r[g, j, i] * c - m2i[g, j, i] * d
+                        xi[g, i] += m1r[g, j, i] * b + m1i[g, j, i] * a + m2r[g, j, i] * d + m2i[g, j, i] * c
+                for o in range(vr.shape[1]):
+                    sr = 0.0
+                    si = 0.0
+                    for i in range(n_states):
+                        sr += vr[g, o, i] * xr[g, i] - vi[g, o, i] * xi[g, i]
+                        si += vr[g, o, i] * xi[g, i] + vi[g, o, i] * xr[g, i]
+                    qr[g, o] = sr
+                    qi[g, o] = si
+
     rng = np.random.default_rng(0)
 
     def c(*shape):
@@ -303,11 +328,16 @@ def arithmetic_cost() -> None:
     for n_groups in (100, 51):
         args = (c(n_groups, n_states), c(n_groups, n_states), c(n_groups, n_states, n_in), c(n_groups, n_states, n_in),
                 c(n_groups, n_out, n_states), c(n_groups, n_in), c(n_groups, n_in), c(n_groups, n_out))
-        step(*args, 2)
-        best = min(_timed(step, args, 2000) for _ in range(5))
+        split = []
+        for k, a in enumerate(args):
+            a = np.ascontiguousarray(np.swapaxes(a, 1, 2)) if k in (2, 3) else a  # input matrices by columns
+            split += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
         macs = n_groups * (n_states * (1 + 2 * n_in) + n_out * n_states)
-        print(f"{n_groups} groups: {best * 1e6:.1f} us per step ({macs} complex multiply-adds, "
-              f"{best / macs * 1e9:.2f} ns each)")
+        for name, fn, a in (("complex", step, args), ("split, fastmath", step_split, tuple(split))):
+            fn(*a, 2)
+            best = min(_timed(fn, a, 2000) for _ in range(5))
+            print(f"{n_groups} groups, {name}: {best * 1e6:.1f} us per step ({macs} complex multiply-adds, "
+                  f"{best / macs * 1e9:.2f} ns each)")
 
 
 def _timed(step, args, n_steps):
