@@ -258,15 +258,20 @@ def _wheel_trig(m, c, s, x):
 
 
 @njit(cache=True, nogil=True, fastmath=True)
-def _add_point_load(m, c, sn, b, force, acc):
-    """Generalised forces of a point load ``force`` on beam ``b`` at the point of ``c, sn`` (cos, sin)."""
+def _add_point_loads(m, tw, b, k0, k1, k2, k3, f0, f1, f2, f3, acc):
+    """Generalised forces of up to four point loads ``f0..f3`` on beam ``b`` at the positions of the slots
+    ``k0..k3`` (their cos, sin tables), in one pass over the modes (a load of 0 adds nothing: fewer
+    loads pass 0 with any slot). One pass instead of one per load: the modes' accelerations are read
+    and written once (3.4 -> 1.4 us for the 24 loads of a step, in isolation)."""
     o = m.beam_offset[b]
     nb = m.beam_n[b]
     s = m.shape[b]
+    c0, c1, c2, c3 = tw.trig[k0, 0], tw.trig[k1, 0], tw.trig[k2, 0], tw.trig[k3, 0]
+    s0, s1, s2, s3 = tw.trig[k0, 1], tw.trig[k1, 1], tw.trig[k2, 1], tw.trig[k3, 1]
     for n in range(nb + 1):
-        acc[o + n] += s[n] * c[n] * force
+        acc[o + n] += s[n] * (c0[n] * f0 + c1[n] * f1 + c2[n] * f2 + c3[n] * f3)
     for n in range(1, nb + 1):
-        acc[o + nb + n] += s[n] * sn[n] * force
+        acc[o + nb + n] += s[n] * (s0[n] * f0 + s1[n] * f1 + s2[n] * f2 + s3[n] * f3)
 
 
 @njit(cache=True, nogil=True, fastmath=FAST)
@@ -441,13 +446,33 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
     rail modal mass 1, so ``acc`` of a mode is its generalised force minus ``omega_n^2 q``). With
     dt > 0 the loads are also recorded for the next steps' field at the pads (:func:`set_wheel_loads`)."""
     _rail_modal_accelerations(m, tw, q, acc_out)
-    for w in range(wheel_x.size):
-        k = _slot(m, tw, wrap(m, wheel_x[w]))
-        c, sn = tw.trig[k, 0], tw.trig[k, 1]
-        j = wheel_rail[w]
-        _add_point_load(m, c, sn, 3 * j, fz[w], acc_out)
-        _add_point_load(m, c, sn, 3 * j + 1, fy[w], acc_out)
-        _add_point_load(m, c, sn, 3 * j + 2, mx[w] + m.h_head * fy[w], acc_out)
+    nw = wheel_x.size
+    for j in range(2):  # each rail's wheels, four at a time, in their order
+        w = 0
+        while w < nw:
+            ks0 = ks1 = ks2 = ks3 = 0
+            z0 = z1 = z2 = z3 = 0.0
+            y0 = y1 = y2 = y3 = 0.0
+            t0 = t1 = t2 = t3 = 0.0
+            got = 0
+            while w < nw and got < 4:
+                if wheel_rail[w] == j:
+                    k = _slot(m, tw, wrap(m, wheel_x[w]))
+                    z, y, t = fz[w], fy[w], mx[w] + m.h_head * fy[w]
+                    if got == 0:
+                        ks0, z0, y0, t0 = k, z, y, t
+                    elif got == 1:
+                        ks1, z1, y1, t1 = k, z, y, t
+                    elif got == 2:
+                        ks2, z2, y2, t2 = k, z, y, t
+                    else:
+                        ks3, z3, y3, t3 = k, z, y, t
+                    got += 1
+                w += 1
+            if got > 0:
+                _add_point_loads(m, tw, 3 * j, ks0, ks1, ks2, ks3, z0, z1, z2, z3, acc_out)
+                _add_point_loads(m, tw, 3 * j + 1, ks0, ks1, ks2, ks3, y0, y1, y2, y3, acc_out)
+                _add_point_loads(m, tw, 3 * j + 2, ks0, ks1, ks2, ks3, t0, t1, t2, t3, acc_out)
     if dt > 0.0:
         set_wheel_loads(m, tw, fz, fy, mx, dt)
 
