@@ -450,29 +450,46 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
     for j in range(2):  # each rail's wheels, four at a time, in their order
         w = 0
         while w < nw:
+            first = w
             ks0 = ks1 = ks2 = ks3 = 0
+            x0 = x1 = x2 = x3 = 0.0
             z0 = z1 = z2 = z3 = 0.0
             y0 = y1 = y2 = y3 = 0.0
             t0 = t1 = t2 = t3 = 0.0
             got = 0
             while w < nw and got < 4:
                 if wheel_rail[w] == j:
-                    k = _slot(m, tw, wrap(m, wheel_x[w]))
+                    x = wrap(m, wheel_x[w])
+                    k = _slot(m, tw, x)
                     z, y, t = fz[w], fy[w], mx[w] + m.h_head * fy[w]
                     if got == 0:
-                        ks0, z0, y0, t0 = k, z, y, t
+                        ks0, x0, z0, y0, t0 = k, x, z, y, t
                     elif got == 1:
-                        ks1, z1, y1, t1 = k, z, y, t
+                        ks1, x1, z1, y1, t1 = k, x, z, y, t
                     elif got == 2:
-                        ks2, z2, y2, t2 = k, z, y, t
+                        ks2, x2, z2, y2, t2 = k, x, z, y, t
                     else:
-                        ks3, z3, y3, t3 = k, z, y, t
+                        ks3, x3, z3, y3, t3 = k, x, z, y, t
                     got += 1
                 w += 1
-            if got > 0:
+            if got == 0:
+                continue
+            # a slot taken for a later wheel of the group may have evicted an earlier one's position (more
+            # positions than slots: a static evaluation with many wheels); then the loads go one at a time
+            held = (tw.slot_x[ks0] == x0 and (got < 2 or tw.slot_x[ks1] == x1)
+                    and (got < 3 or tw.slot_x[ks2] == x2) and (got < 4 or tw.slot_x[ks3] == x3))
+            if held:
                 _add_point_loads(m, tw, 3 * j, ks0, ks1, ks2, ks3, z0, z1, z2, z3, acc_out)
                 _add_point_loads(m, tw, 3 * j + 1, ks0, ks1, ks2, ks3, y0, y1, y2, y3, acc_out)
                 _add_point_loads(m, tw, 3 * j + 2, ks0, ks1, ks2, ks3, t0, t1, t2, t3, acc_out)
+            else:
+                for v in range(first, w):
+                    if wheel_rail[v] == j:
+                        k = _slot(m, tw, wrap(m, wheel_x[v]))
+                        t = mx[v] + m.h_head * fy[v]
+                        _add_point_loads(m, tw, 3 * j, k, k, k, k, fz[v], 0.0, 0.0, 0.0, acc_out)
+                        _add_point_loads(m, tw, 3 * j + 1, k, k, k, k, fy[v], 0.0, 0.0, 0.0, acc_out)
+                        _add_point_loads(m, tw, 3 * j + 2, k, k, k, k, t, 0.0, 0.0, 0.0, acc_out)
     if dt > 0.0:
         set_wheel_loads(m, tw, fz, fy, mx, dt)
 
