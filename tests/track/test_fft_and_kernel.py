@@ -35,13 +35,26 @@ def small(track_spec):
     return build_track(spec)
 
 
-def test_accelerations_match_assembled_reference(small):
+_RNG = np.random.default_rng(2)
+_AT = {0: 0.3, 1: 1.1, 2: 2.77, 3: 4.8 + 3.05, 5: 1.7, 6: -0.7}
+WHEEL_SETS = {
+    # wheel positions beyond the ring and negative: the kernel wraps them
+    "four wheels": (np.array([0.3, 2.77, 4.8 + 1.1, -0.45]), np.array([0, 1, 0, 1]), np.array([7e4, 6e4, 1e3, 5e4]),
+                    np.array([1e3, -2e3, 5e2, 0.0]), np.array([10.0, 20.0, -5.0, 3.0])),
+    # eight wheels at six positions (more than the work's four slots), the rails mixed: the loads on the modes go
+    # four wheels of a rail per pass, and here a slot taken for a later wheel of a pass evicts an earlier one's
+    # tables (found by simulating the slot ring), which the pass must not use
+    "eight wheels, six positions": (np.array([_AT[i] for i in (1, 5, 1, 6, 3, 2, 0, 3)]), np.array([0, 0, 1, 0, 1, 1, 0, 1]),
+                                    4e4 + 3e4 * _RNG.random(8), 2e3 * _RNG.standard_normal(8),
+                                    20.0 * _RNG.standard_normal(8)),
+}
+
+
+@pytest.mark.parametrize("wheels", WHEEL_SETS)
+def test_accelerations_match_assembled_reference(small, wheels):
     m = small
     rng = np.random.default_rng(1)
-    # wheel positions beyond the ring and negative: the kernel wraps them
-    wx = np.array([0.3, 2.77, 4.8 + 1.1, -0.45])
-    wr = np.array([0, 1, 0, 1])
-    fz, fy, mx = np.array([7e4, 6e4, 1e3, 5e4]), np.array([1e3, -2e3, 5e2, 0.0]), np.array([10.0, 20.0, -5.0, 3.0])
+    wx, wr, fz, fy, mx = WHEEL_SETS[wheels]
     for _ in range(3):
         q = rng.standard_normal(m.n_dof) * 1e-4
         qd = rng.standard_normal(m.n_dof) * 1e-2
@@ -85,24 +98,3 @@ def test_static_state_is_equilibrium_of_the_kernel(track_spec):
     rail_kinematics(m, tw, q0, np.zeros(m.n_dof), wx, wr, out)
     assert 0.9e-3 < out[:, 0].min() and out[:, 0].max() < 1.4e-3  # about 1.1 mm under 70 kN
 
-
-def test_accelerations_with_more_wheel_positions_than_slots(small):
-    # eight wheels at six positions (more than the work's four slots), the rails mixed: the loads on the modes
-    # go four wheels of a rail per pass, and here a slot taken for a later wheel of a pass evicts an earlier
-    # one's tables (found by simulating the slot ring), which the pass must not use; same reference and
-    # tolerance as above
-    m = small
-    rng = np.random.default_rng(2)
-    at = {0: 0.3, 1: 1.1, 2: 2.77, 3: 4.8 + 3.05, 5: 1.7, 6: -0.7}
-    wx = np.array([at[i] for i in (1, 5, 1, 6, 3, 2, 0, 3)])
-    wr = np.array([0, 0, 1, 0, 1, 1, 0, 1])
-    fz = 4e4 + 3e4 * rng.random(8)
-    fy = 2e3 * rng.standard_normal(8)
-    mx = 20.0 * rng.standard_normal(8)
-    q = rng.standard_normal(m.n_dof) * 1e-4
-    qd = rng.standard_normal(m.n_dof) * 1e-2
-    acc = np.zeros(m.n_dof)
-    tw = new_track_work(m)
-    track_accelerations(m, tw, q, qd, wx, wr, fz, fy, mx, acc)
-    ref, _ = accelerations_with_residual(m, q, qd, wx, wr, fz, fy, mx)
-    assert np.max(np.abs(acc - ref)) <= 1e-10 * np.max(np.abs(ref))
