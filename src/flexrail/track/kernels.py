@@ -274,6 +274,15 @@ def _add_point_loads(m, tw, b, k0, k1, k2, k3, f0, f1, f2, f3, acc):
         acc[o + nb + n] += s[n] * (s0[n] * f0 + s1[n] * f1 + s2[n] * f2 + s3[n] * f3)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _add_rail_loads(m, tw, j, k0, k1, k2, k3, z0, z1, z2, z3, y0, y1, y2, y3, t0, t1, t2, t3, acc):
+    """Up to four wheels' loads on rail ``j`` (vertical ``z``, lateral ``y``, torque about the shear centre
+    ``t``) at the positions of the slots ``k0..k3``: one pass per beam (:func:`_add_point_loads`)."""
+    _add_point_loads(m, tw, 3 * j, k0, k1, k2, k3, z0, z1, z2, z3, acc)
+    _add_point_loads(m, tw, 3 * j + 1, k0, k1, k2, k3, y0, y1, y2, y3, acc)
+    _add_point_loads(m, tw, 3 * j + 2, k0, k1, k2, k3, t0, t1, t2, t3, acc)
+
+
 @njit(cache=True, nogil=True, fastmath=FAST)
 def _point_values(m, c, sn, b, q, qd):
     """(value, rate) of beam ``b`` at the point of ``c, sn`` (cos, sin): its deflection (or twist) for
@@ -352,12 +361,21 @@ def track_pads(m, tw, q, qd, wheel_x, wheel_rail, speed, dt, acc_out):
 
 
 @njit(cache=True, nogil=True)
-def _slot(m, tw, x):
-    """Index of the slot holding the wheel-pad couplings at position ``x`` (computed if not held):
-    both wheels of a wheelset, and the kinematics and loads of one step, share them."""
+def _held_slot(tw, x):
+    """Index of the slot holding position ``x``, or -1."""
     for k in range(tw.slot_x.size):
         if tw.slot_x[k] == x:
             return k
+    return -1
+
+
+@njit(cache=True, nogil=True)
+def _slot(m, tw, x):
+    """Index of the slot holding the wheel-pad couplings at position ``x`` (computed if not held, in the
+    slot used longest ago): both wheels of a wheelset, and the kinematics and loads of one step, share them."""
+    k = _held_slot(tw, x)
+    if k >= 0:
+        return k
     k = tw.slot_next[0]
     tw.slot_next[0] = (k + 1) % tw.slot_x.size
     wheel_weights(m, x, tw.u[k])
@@ -447,49 +465,36 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
     dt > 0 the loads are also recorded for the next steps' field at the pads (:func:`set_wheel_loads`)."""
     _rail_modal_accelerations(m, tw, q, acc_out)
     nw = wheel_x.size
-    for j in range(2):  # each rail's wheels, four at a time, in their order
-        w = 0
-        while w < nw:
-            first = w
-            ks0 = ks1 = ks2 = ks3 = 0
-            x0 = x1 = x2 = x3 = 0.0
-            z0 = z1 = z2 = z3 = 0.0
-            y0 = y1 = y2 = y3 = 0.0
-            t0 = t1 = t2 = t3 = 0.0
-            got = 0
-            while w < nw and got < 4:
-                if wheel_rail[w] == j:
-                    x = wrap(m, wheel_x[w])
-                    k = _slot(m, tw, x)
-                    z, y, t = fz[w], fy[w], mx[w] + m.h_head * fy[w]
-                    if got == 0:
-                        ks0, x0, z0, y0, t0 = k, x, z, y, t
-                    elif got == 1:
-                        ks1, x1, z1, y1, t1 = k, x, z, y, t
-                    elif got == 2:
-                        ks2, x2, z2, y2, t2 = k, x, z, y, t
-                    else:
-                        ks3, x3, z3, y3, t3 = k, x, z, y, t
-                    got += 1
-                w += 1
-            if got == 0:
+    for j in range(2):  # each rail's wheels, up to four per pass, in their order
+        ks0 = ks1 = ks2 = ks3 = 0
+        z0 = z1 = z2 = z3 = y0 = y1 = y2 = y3 = t0 = t1 = t2 = t3 = 0.0
+        got = 0
+        for w in range(nw):
+            if wheel_rail[w] != j:
                 continue
-            # a slot taken for a later wheel of the group may have evicted an earlier one's position (more
-            # positions than slots: a static evaluation with many wheels); then the loads go one at a time
-            held = (tw.slot_x[ks0] == x0 and (got < 2 or tw.slot_x[ks1] == x1)
-                    and (got < 3 or tw.slot_x[ks2] == x2) and (got < 4 or tw.slot_x[ks3] == x3))
-            if held:
-                _add_point_loads(m, tw, 3 * j, ks0, ks1, ks2, ks3, z0, z1, z2, z3, acc_out)
-                _add_point_loads(m, tw, 3 * j + 1, ks0, ks1, ks2, ks3, y0, y1, y2, y3, acc_out)
-                _add_point_loads(m, tw, 3 * j + 2, ks0, ks1, ks2, ks3, t0, t1, t2, t3, acc_out)
+            x = wrap(m, wheel_x[w])
+            # a pass holds only positions that stay in their slots: a position not held (a static evaluation
+            # with more positions than slots) would take a slot that the pass may still read, so the pass
+            # goes first
+            if got == 4 or (got > 0 and _held_slot(tw, x) < 0):
+                _add_rail_loads(m, tw, j, ks0, ks1, ks2, ks3, z0, z1, z2, z3, y0, y1, y2, y3, t0, t1, t2, t3,
+                                acc_out)
+                ks0 = ks1 = ks2 = ks3 = 0
+                z0 = z1 = z2 = z3 = y0 = y1 = y2 = y3 = t0 = t1 = t2 = t3 = 0.0
+                got = 0
+            k = _slot(m, tw, x)
+            z, y, t = fz[w], fy[w], mx[w] + m.h_head * fy[w]
+            if got == 0:
+                ks0, z0, y0, t0 = k, z, y, t
+            elif got == 1:
+                ks1, z1, y1, t1 = k, z, y, t
+            elif got == 2:
+                ks2, z2, y2, t2 = k, z, y, t
             else:
-                for v in range(first, w):
-                    if wheel_rail[v] == j:
-                        k = _slot(m, tw, wrap(m, wheel_x[v]))
-                        t = mx[v] + m.h_head * fy[v]
-                        _add_point_loads(m, tw, 3 * j, k, k, k, k, fz[v], 0.0, 0.0, 0.0, acc_out)
-                        _add_point_loads(m, tw, 3 * j + 1, k, k, k, k, fy[v], 0.0, 0.0, 0.0, acc_out)
-                        _add_point_loads(m, tw, 3 * j + 2, k, k, k, k, t, 0.0, 0.0, 0.0, acc_out)
+                ks3, z3, y3, t3 = k, z, y, t
+            got += 1
+        if got > 0:
+            _add_rail_loads(m, tw, j, ks0, ks1, ks2, ks3, z0, z1, z2, z3, y0, y1, y2, y3, t0, t1, t2, t3, acc_out)
     if dt > 0.0:
         set_wheel_loads(m, tw, fz, fy, mx, dt)
 
