@@ -73,13 +73,20 @@ def _has_time_loop(folder: Path) -> bool:
     return any((folder / "solver" / "kernel").glob("kernel.run_chunk-*.nbi"))
 
 
+def own_kernel_root(cache_dir: str | None) -> Path | None:
+    """flexrail's kernel folder when flexrail's locator serves this process (``cache_dir``: Numba's cache
+    folder, the one :func:`configure` chose), else None (a ``NUMBA_CACHE_DIR`` of one's own)."""
+    root, stamp = os.environ.get("FLEXRAIL_NUMBA_DIR"), os.environ.get("FLEXRAIL_SOURCE_STAMP")
+    if not root or not stamp or not cache_dir or Path(root).parent != Path(cache_dir):
+        return None
+    return Path(root)
+
+
 def time_loop_cached() -> bool | None:
     """Whether flexrail's kernel cache of this process holds the time loop, told without importing Numba;
-    None when flexrail's locator is not in use (a ``NUMBA_CACHE_DIR`` of one's own)."""
-    root = os.environ.get("FLEXRAIL_NUMBA_DIR")
-    if not root or os.environ.get("NUMBA_CACHE_DIR") != str(Path(root).parent):
-        return None
-    return _has_time_loop(Path(root))
+    None when flexrail's locator is not in use."""
+    root = own_kernel_root(os.environ.get("NUMBA_CACHE_DIR"))
+    return None if root is None else _has_time_loop(root)
 
 
 def install_shipped(stamp: str, target: Path, shipped_root: Path | None = None) -> bool:

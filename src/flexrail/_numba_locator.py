@@ -40,14 +40,16 @@ class FlexrailLocator(_CacheLocator):
     def from_function(cls, py_func, py_file):
         from numba.core import config
 
-        root, stamp = os.environ.get("FLEXRAIL_NUMBA_DIR"), os.environ.get("FLEXRAIL_SOURCE_STAMP")
-        if not root or not stamp or not config.CACHE_DIR or Path(root).parent != Path(config.CACHE_DIR):
+        from flexrail._numba_cache import own_kernel_root
+
+        root = own_kernel_root(config.CACHE_DIR)
+        if root is None:
             return None
         try:
             parts = Path(py_file).resolve().relative_to(PACKAGE).with_suffix("").parts
         except (ValueError, OSError):
             return None
-        self = cls(py_func, parts, root, stamp)
+        self = cls(py_func, parts, str(root), os.environ["FLEXRAIL_SOURCE_STAMP"])
         try:
             self.ensure_cache_path()
         except OSError:

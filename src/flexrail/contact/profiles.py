@@ -40,7 +40,7 @@ class Profile:
     z: np.ndarray                  # (n,) wheel: radius increment [m]; rail: depth below crown [m]
     flange_back: float = 0.070     # wheel only: taping line to flange back [m]
     description: str = ""
-    _spline: "CubicSpline" = field(init=False, repr=False, compare=False)
+    _spline: CubicSpline = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.kind not in ("wheel", "rail"):

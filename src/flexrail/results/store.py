@@ -119,7 +119,7 @@ class NetCDFSink:
         self.n = 0
         self._file = None
         self.stats = _Stats()
-        self._pending: list[tuple[np.ndarray, np.ndarray, dict[str, Variable]]] = []
+        self._pending: list[tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]] = []  # (time, distance, data)
         self._pending_bytes = 0
 
     def __enter__(self) -> NetCDFSink:
