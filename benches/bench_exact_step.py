@@ -174,72 +174,42 @@ def start(h):
     return phi, ga, gb, x, X, P, z, np.zeros(nw)
 
 
-def run(h, seconds):
-    if SUB > 1:
-        return run_sub(h, seconds)
-    phi, ga, gb, x, X, P, z, vz = start(h)
-    az = np.zeros(nw)
-    f, D = inputs(x, P)
-    u = np.concatenate([f, D], axis=1)
-    steps = round(seconds / h)
-    rec = np.empty((steps, nw))
-    for i in range(steps):
-        xn = x + v * h
-        ui = unit_inputs(xn)
-        out = outputs(xn)
-        Xs = np.einsum("rij,rj->ri", phi, X) + np.einsum("rij,rj->ri", ga - gb, u)
-        # deflection at the new positions: from Xs (inputs of step n+1 zero) plus the response to P_{n+1}
-        zeroD = np.zeros((ns, 2), complex)
-        wstar = np.array([np.sum(oq * Xs[:, :m]).real + np.sum(oF * F_of(Xs, zeroD)).real for oq, oF in out])
-        Cm = np.zeros((nw, nw))
-        for j in range(nw):
-            G = np.einsum("rij,rj->ri", gb, ui[j])
-            Dj = ui[j][:, m:]
-            Fj = F_of(G, Dj)
-            for w in range(nw):
-                oq, oF = out[w]
-                Cm[w, j] = np.sum(oq * G[:, :m]).real + np.sum(oF * Fj).real
-        Cm += R0 * np.eye(nw) + WF
-        if FOH_WHEEL:  # the wheel exact for a force linear within the step (the track's hold)
-            zstar = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (3 * mw) * P
-            a = h * h / (6 * mw)
-        else:
-            zstar = z + h * vz + 0.25 * h * h * az + 0.25 * h * h * P0 / mw
-            a = 0.25 * h * h / mw
-        Pn = np.linalg.solve(np.eye(nw) / kh + a * np.eye(nw) + Cm, zstar - wstar)
-        un = sum(Pn[j] * ui[j] for j in range(nw))
-        X = Xs + np.einsum("rij,rj->ri", gb, un)
-        azn = (P0 - Pn) / mw
-        if FOH_WHEEL:
-            z = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (6 * mw) * (2 * P + Pn)
-            vz = vz + h * P0 / mw - 0.5 * h / mw * (P + Pn)
-        else:
-            z = z + h * vz + 0.25 * h * h * (az + azn)
-            vz = vz + 0.5 * h * (az + azn)
-        az, P, u, x = azn, Pn, un, xn
-        rec[i] = P
-    return rec
+def wheel_prediction(z, vz, az, P, h, hold):
+    """(z*, a): the wheels' displacement at the end of the step is z* - a P_{n+1} [m, m/N]. ``hold``: exact for a
+    load linear within the step (the track's hold); else the average-acceleration rule."""
+    if hold:
+        return z + h * vz + 0.5 * h * h * P0 / mw - h * h / (3 * mw) * P, h * h / (6 * mw)
+    return z + h * vz + 0.25 * h * h * az + 0.25 * h * h * P0 / mw, 0.25 * h * h / mw
 
 
-def run_sub(h, seconds):
-    """SUB track sub-steps of h/SUB per contact step; the inputs at the sub-step positions, the wheel loads
-    linear within the step (P_n -> P_{n+1}), so the contact solve stays one 8 x 8 system per step."""
-    hs = h / SUB
+def wheel_update(z, vz, az, P, Pn, h, hold):
+    """The wheels' (z, vz, az) at the end of the step, the loads going from P to Pn (rule as above)."""
+    azn = (P0 - Pn) / mw
+    if hold:
+        return (z + h * vz + 0.5 * h * h * P0 / mw - h * h / (6 * mw) * (2 * P + Pn),
+                vz + h * P0 / mw - 0.5 * h / mw * (P + Pn), azn)
+    return z + h * vz + 0.25 * h * h * (az + azn), vz + 0.5 * h * (az + azn), azn
+
+
+def run(h, seconds, substeps=1, wheel_hold=False):
+    """The wheels' loads (steps, nw) over ``seconds``: contact steps h; the track in ``substeps`` exact steps
+    of h / substeps each, the inputs at the sub-step positions and the wheel loads linear within the contact
+    step (P_n -> P_{n+1}), so the contact solve stays one 8 x 8 system per step."""
+    hs = h / substeps
     phi, ga, gb, x, X, P, z, vz = start(hs)
+    az = np.zeros(nw)
     steps = round(seconds / h)
     rec = np.empty((steps, nw))
     ui_prev = unit_inputs(x)
+    zero_d = np.zeros((ns, 2), complex)
     for i in range(steps):
-        # track state after the step = Xs (from P_n terms) + sum_j P_{n+1,j} * Gj  (linear in P_{n+1})
+        # track state after the step = Xs (from the P_n terms) + sum_j P_{n+1,j} Gs_j (linear in P_{n+1})
         Xs = X.copy()
         Gs = [np.zeros_like(X) for _ in range(nw)]
-        xa = x.copy()
         ua = ui_prev
-        for k in range(SUB):
-            xb = x + v * hs * (k + 1)
-            ub = unit_inputs(xb)
-            wa, wb = 1 - k / SUB, 1 - (k + 1) / SUB  # weight of P_n at the sub-step ends (P_{n+1}: 1 - w)
-            # input at a: sum_j (wa P_n + (1-wa) P_{n+1}) ua_j; at b likewise
+        for k in range(substeps):
+            ub = unit_inputs(x + v * hs * (k + 1))
+            wa, wb = 1 - k / substeps, 1 - (k + 1) / substeps  # weight of P_n at the sub-step's ends
             un_a = sum(P[j] * wa * ua[j] for j in range(nw))
             un_b = sum(P[j] * wb * ub[j] for j in range(nw))
             Xs = (np.einsum("rij,rj->ri", phi, Xs) + np.einsum("rij,rj->ri", ga - gb, un_a)
@@ -247,27 +217,24 @@ def run_sub(h, seconds):
             for j in range(nw):
                 Gs[j] = (np.einsum("rij,rj->ri", phi, Gs[j]) + np.einsum("rij,rj->ri", ga - gb, (1 - wa) * ua[j])
                          + np.einsum("rij,rj->ri", gb, (1 - wb) * ub[j]))
-            xa, ua = xb, ub
-        xn = xa
+            ua = ub
+        xn = x + v * h
         out = outputs(xn)
-        uin = ua
-        # the F direct term at the end: D_{n+1} = sum P_{n+1,j} D_j(xn)
-        zeroD = np.zeros((ns, 2), complex)
-        wstar = np.array([np.sum(oq * Xs[:, :m]).real + np.sum(oF * F_of(Xs, zeroD)).real for oq, oF in out])
+        # rail deflection under the wheels at the end: from Xs, plus the response to P_{n+1} (through the
+        # pads' direct term D_{n+1} = sum_j P_{n+1,j} D_j(xn) too)
+        wstar = np.array([np.sum(oq * Xs[:, :m]).real + np.sum(oF * F_of(Xs, zero_d)).real for oq, oF in out])
         Cm = np.zeros((nw, nw))
         for j in range(nw):
-            Fj = F_of(Gs[j], uin[j][:, m:])
+            Fj = F_of(Gs[j], ua[j][:, m:])
             for w in range(nw):
                 oq, oF = out[w]
                 Cm[w, j] = np.sum(oq * Gs[j][:, :m]).real + np.sum(oF * Fj).real
         Cm += R0 * np.eye(nw) + WF
-        zstar = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (3 * mw) * P
-        a = h * h / (6 * mw)
+        zstar, a = wheel_prediction(z, vz, az, P, h, wheel_hold)
         Pn = np.linalg.solve(np.eye(nw) / kh + a * np.eye(nw) + Cm, zstar - wstar)
         X = Xs + sum(Pn[j] * Gs[j] for j in range(nw))
-        z = z + h * vz + 0.5 * h * h * P0 / mw - h * h / (6 * mw) * (2 * P + Pn)
-        vz = vz + h * P0 / mw - 0.5 * h / mw * (P + Pn)
-        P, x, ui_prev = Pn, xn, uin
+        z, vz, az = wheel_update(z, vz, az, P, Pn, h, wheel_hold)
+        P, x, ui_prev = Pn, xn, ua
         rec[i] = P
     return rec
 
@@ -346,12 +313,7 @@ def _timed(step, args, n_steps):
     return (time.perf_counter() - t0) / n_steps
 
 
-FOH_WHEEL = False
-SUB = 1
-
-
 def main() -> None:
-    global FOH_WHEEL, SUB
     parser = argparse.ArgumentParser(description="exact track step with an implicit contact: lines against dt")
     parser.add_argument("dt", type=float, nargs="*", help="steps [s]; the last one is the reference (e.g. 2.5e-5)")
     parser.add_argument("--cost", action="store_true", help="time the exact step's arithmetic per step (njit)")
@@ -364,12 +326,11 @@ def main() -> None:
         arithmetic_cost()
     if not args.dt:
         return
-    FOH_WHEEL, SUB = args.wheel_hold, args.substeps
     fs = v / spec.sleeper.spacing
     rows = []
     for h in args.dt:
         t0 = time.time()
-        f = run(h, 0.6)
+        f = run(h, 0.6, args.substeps, args.wheel_hold)
         rows.append((h, [BT._amplitude(f[int(0.2 / h):], h, k * fs) for k in (1, 2)], time.time() - t0))
     ref = rows[-1][1]
     print("dt [s] | fs [N] | 2fs [N] | fs vs last | 2fs vs last | wall [s]")
