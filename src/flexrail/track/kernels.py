@@ -473,16 +473,18 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
             if wheel_rail[w] != j:
                 continue
             x = wrap(m, wheel_x[w])
+            k = _held_slot(tw, x)
             # a pass holds only positions that stay in their slots: a position not held (a static evaluation
             # with more positions than slots) would take a slot that the pass may still read, so the pass
             # goes first
-            if got == 4 or (got > 0 and _held_slot(tw, x) < 0):
+            if got == 4 or (got > 0 and k < 0):
                 _add_rail_loads(m, tw, j, ks0, ks1, ks2, ks3, z0, z1, z2, z3, y0, y1, y2, y3, t0, t1, t2, t3,
                                 acc_out)
                 ks0 = ks1 = ks2 = ks3 = 0
                 z0 = z1 = z2 = z3 = y0 = y1 = y2 = y3 = t0 = t1 = t2 = t3 = 0.0
                 got = 0
-            k = _slot(m, tw, x)
+            if k < 0:
+                k = _slot(m, tw, x)
             z, y, t = fz[w], fy[w], mx[w] + m.h_head * fy[w]
             if got == 0:
                 ks0, z0, y0, t0 = k, z, y, t
