@@ -23,7 +23,7 @@ from flexrail.config import load_config
 from flexrail.track import build_track
 from flexrail.track.bloch import bloch_system
 from flexrail.track.foundation import cell_elements
-from flexrail.track.residual import wheel_weights
+from flexrail.track.residual import couplings
 
 spec = load_config(preset="zhong2014").track
 model = build_track(spec)
@@ -55,13 +55,11 @@ nw = wx0.size
 R0 = model.residual[0]
 WF = BT.wheel_flex(model, wx0, wr)
 L = model.ring_length
-ubuf = np.zeros((3, ns), complex)
 
 
 def U_of(x):
     """U_r(x) (Ns,) of the vertical family: (u_r + conj(u_-r)) / 2 from the kernel's table."""
-    wheel_weights(model, x % L, ubuf)
-    u = ubuf[0]
+    u = couplings(model, x % L)[0]
     return 0.5 * (u + np.conj(u[(-np.arange(ns)) % ns]))
 
 

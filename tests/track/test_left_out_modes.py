@@ -235,32 +235,36 @@ def test_mean_slope_over_a_step_weighs_the_kink_over_a_pad_by_the_window(models)
     [x - h, x + h] with x = p Ls + d, S- and S+ the slopes of the table intervals just before and after the pad,
     taken here from the table's nodes (H_r at the bay's end, rotated to the next bay, and at the next bay's first
     node). Exact for the piecewise-linear table, so 1e-9 of the slopes."""
-    from flexrail.track.residual import N_XI, wheel_slope
+    from flexrail.track.residual import N_XI, bay_table, wheel_slope
 
     model = models[2500.0]
     ns, ls = model.n_sleepers, model.spacing
     p = 7
     hx = ls / N_XI
     roots = np.exp(2j * np.pi * np.arange(ns) / ns)
-    h = model.res_bay
+    h = bay_table(model)
     # u_r(x) = exp(2 pi i r q / Ns) H_r(xi) in bay q: the node before the pad at x = p Ls is bay p - 1's
     # node N_XI - 1, the pad itself bay p's node 0, the node after it bay p's node 1
     before = roots ** (p - 1) * h[:, N_XI - 1]
     at_pad = roots ** p * h[:, 0]
     after = roots ** p * h[:, 1]
     s_minus, s_plus = (at_pad - before) / hx, (after - at_pad) / hx
-    du = np.zeros((3, ns), dtype=complex)
+    parts = np.zeros((3, 2, ns))
+
+    def slope(x, half):
+        wheel_slope(model, x, half, parts)
+        return parts[:, 0] + 1j * parts[:, 1]
+
     half = 0.004  # a 1e-4 s step at 80 m/s, below one table interval (9.4 mm)
     for d in (-0.003, -0.001, 0.0, 0.0015, 0.0035):
-        wheel_slope(model, p * ls + d, half, du)
+        du = slope(p * ls + d, half)
         expect = ((half + d) * s_plus + (half - d) * s_minus) / (2 * half)
         assert np.max(np.abs(du - expect)) < 1e-9 * np.max(np.abs(s_plus)), d
     # away from any node the mean slope is the interval's slope, and zero without motion
-    wheel_slope(model, p * ls + 4.5 * hx, 0.3 * hx, du)
+    du = slope(p * ls + 4.5 * hx, 0.3 * hx)
     inside = roots ** p * (h[:, 5] - h[:, 4]) / hx
     assert np.max(np.abs(du - inside)) < 1e-9 * np.max(np.abs(inside))
-    wheel_slope(model, p * ls + 4.5 * hx, 0.0, du)
-    assert np.all(du == 0.0)
+    assert np.all(slope(p * ls + 4.5 * hx, 0.0) == 0.0)
 
 
 def test_wheel_field_rate_does_not_depend_on_what_was_evaluated_before(models):

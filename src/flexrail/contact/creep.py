@@ -50,6 +50,8 @@ import math
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
+
 CREEP_KALKER_LINEAR, CREEP_SHE, CREEP_FASTSIM, CREEP_POLACH = 0, 1, 2, 3
 CREEP_MODELS = {"kalker_linear": CREEP_KALKER_LINEAR, "she": CREEP_SHE, "fastsim": CREEP_FASTSIM,
                 "polach": CREEP_POLACH}
@@ -64,7 +66,7 @@ _GL_T = np.ascontiguousarray(_GL_T)
 _GL_W = np.ascontiguousarray(_GL_W)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def creepages(V, vw_x, vw_y, vw_z, roll_rate, yaw_rate, spin, yaw, roll, x_lead, rho_y, rho_z, delta, side,
               vr_y, vr_z, out):
     """Fill out[0:3] = xi_x, xi_y, xi_sp [-, -, 1/m] (see module docstring for every symbol)."""
@@ -82,7 +84,7 @@ def creepages(V, vw_x, vw_y, vw_z, roll_rate, yaw_rate, spin, yaw, roll, x_lead,
     out[2] = (sigma * wy * sd + wz * cd) / V
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def she_factor(F, mu_n):
     """Shen-Hedrick-Elkins ratio F'/F (1 for F -> 0)."""
     if F <= 1e-12 * max(mu_n, 1.0):
@@ -93,7 +95,7 @@ def she_factor(F, mu_n):
     return mu_n * (u - u * u / 3.0 + u ** 3 / 27.0) / F
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def fastsim_flexibilities(a, b, G, C11, C22, C23):
     """Kalker's flexibilities (L1, L2, L3) [m/Pa]: full adhesion in the simplified
     theory then gives exactly f11 = G a b C11 (Fx = -8 a^2 b xi_x/(3 L1)), f22 and
@@ -101,7 +103,7 @@ def fastsim_flexibilities(a, b, G, C11, C22, C23):
     return 8.0 * a / (3.0 * G * C11), 8.0 * a / (3.0 * G * C22), math.pi * a * math.sqrt(a / b) / (4.0 * G * C23)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def fastsim(xi_x, xi_y, xi_sp, N, a, b, G, C, mu, out):
     """FASTSIM (Kalker's simplified theory): out[0:3] = Fx, Fy [N], Mz [N m] on the wheel.
 
@@ -176,7 +178,7 @@ def fastsim(xi_x, xi_y, xi_sp, N, a, b, G, C, mu, out):
     out[0], out[1], out[2] = fx, fy, mz
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def polach(xi_x, xi_y, xi_sp, N, a, b, G, C, mu, out):
     """Polach's method (1999/2005, reduction factors k_A = k_S = 1): out[0:3] = Fx, Fy, Mz.
 
@@ -213,7 +215,7 @@ def polach(xi_x, xi_y, xi_sp, N, a, b, G, C, mu, out):
     out[2] = ratio * (G * ab ** 1.5 * C[2] * xi_y - G * ab * ab * C[3] * xi_sp)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def creep_forces(xi_x, xi_y, xi_sp, N, a, b, G, C, mu, model, out):
     """Fill out[0:3] = Fx, Fy [N], Mz [N m] on the wheel in the contact frame.
 

@@ -38,6 +38,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.contact.profiles import Profile
 
 F_GAP, F_ANGLE, F_RADIUS, F_Y_WHEEL, F_Y_RAIL, F_CURV_A, F_CURV_B = 0, 1, 2, 3, 4, 5, 6
@@ -213,7 +214,7 @@ def _solve_right(geo, dy, phi, out):
             out[slot, F_GAP] = NO_CONTACT_GAP
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def mirror_and_yaw(out, side, yaw):
     """Turn right-wheel rows into the output for ``side`` (0 left, 1 right) and apply yaw.
 

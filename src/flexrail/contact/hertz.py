@@ -21,10 +21,12 @@ import math
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
+
 TREAD_CONICAL, TREAD_WORN = 0, 1
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def hertz_constant_zhai(radius, tread):
     """Zhai's G [m/N^(2/3)] for wheel radius [m]: tread 0 conical 4.57 R^-0.149e-8, 1 worn 3.86 R^-0.115e-8."""
     if tread == TREAD_CONICAL:
@@ -32,7 +34,7 @@ def hertz_constant_zhai(radius, tread):
     return 3.86e-8 * radius ** -0.115
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def hertz_normal_force(penetration, G):
     """P = (delta / G)^1.5 [N] for delta > 0, 0 when the wheel lifts."""
     if penetration <= 0.0:
@@ -40,7 +42,7 @@ def hertz_normal_force(penetration, G):
     return (penetration / G) ** 1.5
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _elliptic_ke(k):
     """Complete elliptic integrals K(e), E(e) for modulus e = sqrt(1 - k^2), via the AGM."""
     a, b = 1.0, k
@@ -58,13 +60,13 @@ def _elliptic_ke(k):
     return kk, kk * (1.0 - c2sum)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _ratio_of_k(k):
     kk, ee = _elliptic_ke(k)
     return (ee / (k * k) - kk) / (kk - ee)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def ellipse_ratio(curvature_ratio):
     """k = b/a <= 1 of the Hertz ellipse for B'/A' = curvature_ratio >= 1 (bisection in log k)."""
     if curvature_ratio <= 1.0 + 1e-12:
@@ -82,14 +84,14 @@ def ellipse_ratio(curvature_ratio):
 MAX_CURVATURE_RATIO = 1e5
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _clamp(A, B):
     """Keep both relative curvatures positive: the smaller one at least 1/MAX_CURVATURE_RATIO of the larger."""
     big = max(A, B, 1e-12)
     return max(A, big / MAX_CURVATURE_RATIO), max(B, big / MAX_CURVATURE_RATIO)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def hertz_coefficients(A, B):
     """(m, n, G8, swapped): Hertz coefficients for relative curvatures A, B > 0.
 
@@ -120,7 +122,7 @@ def _coefficient_table(n=4001, log_max=12.0):
 _GRID, _TAB = _coefficient_table()
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def hertz_coefficients_fast(A, B):
     """As :func:`hertz_coefficients`, interpolated (linear in log(B'/A'), 3e-3 steps; relative
     error < 1e-6) from the exact solution; ratios beyond e^12 are clamped."""
@@ -136,7 +138,7 @@ def hertz_coefficients_fast(A, B):
     return m, n, g8, A > B
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def hertz_constant(A, B, E, nu):
     """General Hertz G [m/N^(2/3)] from the principal relative curvatures A, B [1/m]."""
     A, B = _clamp(A, B)
@@ -144,7 +146,7 @@ def hertz_constant(A, B, E, nu):
     return g8 * ((1.5 * (1.0 - nu * nu) / E) ** 2 * (A + B)) ** (1.0 / 3.0)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def hertz_semi_axes(A, B, N, E, nu):
     """Semi-axes (a, b) [m]: a along x (rolling, curvature A), b across (curvature B)."""
     if N <= 0.0:

@@ -14,6 +14,7 @@ import math
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.contact.tables import C33, C33_NU, KALKER_AB, KALKER_C
 
 _AB = KALKER_AB.copy()
@@ -22,7 +23,7 @@ _C33 = C33.copy()
 _C33NU = C33_NU.copy()
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _interp_g(row, ratio):
     """Linear interpolation of one table row on the combined abscissa (a/b <= 1, then b/a)."""
     n = _AB.size
@@ -38,7 +39,7 @@ def _interp_g(row, ratio):
     return row[n - 1]
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _lagrange_inverse(c0, c1, c2, nu):
     """Quadratic Lagrange interpolation of 1/C through nu = 0, 0.25, 0.5."""
     l0 = (nu - 0.25) * (nu - 0.5) / 0.125
@@ -47,7 +48,7 @@ def _lagrange_inverse(c0, c1, c2, nu):
     return 1.0 / (l0 / c0 + l1 / c1 + l2 / c2)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _asymptotic(ratio, nu, out):
     """CONTACT's asymptotes for g = min(a/b, b/a) < 0.1 (docs/references.md [CONTACT])."""
     if ratio < 1.0:
@@ -68,7 +69,7 @@ def _asymptotic(ratio, nu, out):
         out[3] = _C33[0, -1] + (nu - _C33NU[0]) / (_C33NU[1] - _C33NU[0]) * (_C33[1, -1] - _C33[0, -1])
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def kalker_coefficients(a_over_b, nu, out):
     """Fill out[0:4] = C11, C22, C23, C33 for semi-axis ratio a/b (a along rolling) and nu."""
     if a_over_b < _AB[0] or a_over_b > _AB[-1]:

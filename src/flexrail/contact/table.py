@@ -27,6 +27,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.contact.geometry import (
     NFIELDS, NO_CONTACT_GAP, NTABULATED, P_R0, WheelRailGeometry, mirror_and_yaw, place_pair, solve_wheel_contact,
 )
@@ -84,7 +85,7 @@ def _fill(geo, grid, data):
                     data[i, j, k, f] = out[k, f]
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def wheel_contact(table, side, dy, roll, yaw, out):
     """Contact points of one wheel from the table; ``out`` (2, NFIELDS) preallocated.
 

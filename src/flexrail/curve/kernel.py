@@ -39,6 +39,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.constants import GRAVITY
 
 # centre-line values at a position (out[...] of centre_line_at)
@@ -118,7 +119,7 @@ def build_curve_model(layout, vehicle) -> CurveModel:
                       gyro @ e_roll, gyro @ e_yaw)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def centre_line_at(cv, s, out):
     """Centre-line values at track position s into out (NCL,): kappa, kappa', heading, the heading's integral
     from 0, cant angle phi_t, phi_t', widening w, w' (exact for the piecewise-linear layout)."""
@@ -142,7 +143,7 @@ def centre_line_at(cv, s, out):
     out[C_DWID] = cv.dwid[i]
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def curve_terms(cv, speed, s_car, dt, cl, cl_prev, xv, vv, xg, vg, fv):
     """Add the curve's terms for the car centre at s_car: xg = xv + G, vg = vv + dG/dt (the coordinates the
     suspension sees), the body loads and the frames' inertial and gyroscopic terms into fv. cl, cl_prev:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.config.excitation import (
     CorrugationSpec,
     ExcitationSpec,
@@ -193,7 +194,7 @@ def wheel_defect_arrays(excitation_spec, wheel_radius: float, n_wheelsets: int =
     return WheelDefectTables(table, dtheta, float(wheel_radius))
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def wheel_defect_at(table, dtheta, wheelset, side, theta, out):
     """Fill out[0] = r [m], out[1] = dr/dpsi [m/rad] of one wheel at angle theta (periodic, linear)."""
     n = table.shape[3]

@@ -24,6 +24,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail import cache
 from flexrail.errors import ConfigError
 from flexrail.excitation.defects import add_rail_defects
@@ -104,7 +105,7 @@ def rail_irregularity_arrays(excitation_spec, x_start: float, length: float, dx:
     return float(x_start), float(dx), z
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def irregularity_at(x0, dx, z, x, out):
     """Linear interpolation of z (8, n) at x into out[8]; returns 0 inside, 1 if clamped to an end."""
     n = z.shape[1]

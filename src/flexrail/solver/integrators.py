@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
+
 
 @dataclass(frozen=True)
 class Scheme:
@@ -40,7 +42,7 @@ def get_scheme(name: str) -> Scheme:
     return SCHEMES[name]
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def zhai_predict(x, v, a, a_prev, dt, psi, phi):
     """In place: advance displacements x and velocities v by one Zhai predictor step."""
     c1, c2 = (0.5 + psi) * dt * dt, psi * dt * dt

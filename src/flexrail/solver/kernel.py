@@ -18,6 +18,7 @@ import math
 
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.excitation.defects import wheel_defect_at
 from flexrail.results.record_layout import (  # noqa: F401  (re-exported: K.W_*, K.NREC_WHEEL)
     NREC_WHEEL, VEHICLE_OFFSET, W_ANGLE, W_DROLL, W_DY, W_DYAW, W_DZ, W_IRR_Y, W_IRR_Z, W_MSP, W_N, W_NFLANGE,
@@ -41,7 +42,7 @@ NYQUIST_STEPS = 40  # net steps (leaky count) in which a wheel's lateral force r
 NYQUIST_SWING = 0.02  # ... each change larger than this fraction of the wheel's normal force
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _csr_sub(ptr, idx, val, x, out):
     """out -= A x for a CSR matrix A."""
     for i in range(ptr.size - 1):
@@ -51,7 +52,7 @@ def _csr_sub(ptr, idx, val, x, out):
         out[i] -= acc
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _add_wheel_loads(veh, j, side, res, fv):
     """Generalised forces of one wheel's contact on its wheelset (rigid DOF and bending modes)."""
     sigma = 2.0 * side - 1.0
@@ -71,7 +72,7 @@ def _add_wheel_loads(veh, j, side, res, fv):
         fv[m0 + n + i] += fx * veh.seat_shape[1, side, i] - mz * veh.seat_slope[1, side, i]
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     """Accelerations of vehicle (av) and track (at) at time t; per-wheel results in ws.res.
 
@@ -158,7 +159,7 @@ def accelerations(model, t, dt, xv, vv, xt, vt, av, at, ws, tw):
     track_rails(model.track, tw, xt, ws.wheel_x, ws.wheel_rail, ws.fz, ws.fy, ws.mx, dt, at)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _record(row, res, fz, fy, mx, dummy, rk, rres, irr, xv, av, h_head):
     """One record row (flexrail.results.record_layout) from the Workspace arrays it reads."""
     for w in range(8):
@@ -181,7 +182,7 @@ def _record(row, res, fz, fy, mx, dummy, rk, rres, irr, xv, av, h_head):
         row[o + n + i] = av[i]
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def run_chunk(model, data, n_steps, step0, dt, psi, phi, lift_steps, record, rec_every, rec_row):
     """Advance ``n_steps`` Zhai steps from global step ``step0``; return (status, steps done, rows).
 

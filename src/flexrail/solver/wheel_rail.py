@@ -50,6 +50,7 @@ from typing import NamedTuple
 
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.contact.creep import creep_forces, creepages
 from flexrail.contact.geometry import (
     P_R0, F_ANGLE, F_CURV_A, F_CURV_B, F_GAP, F_RADIUS, F_RHO_Y, F_RHO_Z, F_X_LEAD, F_Y_RAIL, F_Y_WHEEL,
@@ -96,7 +97,7 @@ MAX_NEWTON = 20  # iterations of the non-steady lateral creep force (3-5 are typ
 NEWTON_TOL = 1e-10  # ... relative to |F| + mu N
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _normal_constant(cp, radius, A, B):
     model = cp.normal_law
     if model == NORMAL_HERTZ:
@@ -104,7 +105,7 @@ def _normal_constant(cp, radius, A, B):
     return hertz_constant_zhai(radius, 0 if model == NORMAL_ZHAI_CONICAL else 1)
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def normal_force_in_series(approach, G, compliance):
     """N with the Hertz spring in series with a linear compliance: G N^(2/3) + c N = approach.
 
@@ -125,7 +126,7 @@ def normal_force_in_series(approach, G, compliance):
     return s * s * s
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def wheel_rail_forces(table, side, pose, rk, irr, cp, rres, ty_prev, dt, geo, kal, creep, pts, res):
     """Forces of one wheel; geo (2, NFIELDS), kal (4,), creep (3,), pts (2, NPT) scratch; res (NRES,).
 
@@ -187,7 +188,7 @@ def wheel_rail_forces(table, side, pose, rk, irr, cp, rres, ty_prev, dt, geo, ka
     return n_contact
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _outside_table(table, side, dy, roll):
     """Distance of the pose beyond the table's grid, in grid steps (0 inside; the table clamps there)."""
     g = table.grid
@@ -198,7 +199,7 @@ def _outside_table(table, side, dy, roll):
     return max(0.0, -x, x - (g[2] - 1.0), -y, y - (g[5] - 1.0))
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _point_creep(side, pose, rk, irr, cp, geo, k, sd, cd, normal, rres, ty_prev, dt, kal, creep, pt):
     """Creepages and creep forces of contact point k into pt (NPT,).
 
@@ -241,7 +242,7 @@ def _point_creep(side, pose, rk, irr, cp, geo, k, sd, cd, normal, rres, ty_prev,
     pt[T_XIX], pt[T_XIY], pt[T_XISP] = xi_x, xi_s, xi_sp
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def _add_point_forces(sigma, geo, k, pt, res):
     """Add one contact point's force and moment on the wheel to ``res``."""
     sd, cd, normal = pt[T_SD], pt[T_CD], pt[T_NORMAL]

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 from numba import njit
+
+from flexrail._jit import NO_NRT
 from rocket_fft import c2c
 
 
@@ -20,6 +22,6 @@ def fft_axes() -> np.ndarray:
     return np.array([0], dtype=np.uint64)
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def fft_inplace(a, axes, direction):
     c2c(a, a, axes, direction > 0.0, 1.0, 1)

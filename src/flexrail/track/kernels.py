@@ -24,8 +24,9 @@ import math
 
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.track.fft import fft_inplace
-from flexrail.track.residual import FAST, wheel_slope, wheel_weights
+from flexrail.track.residual import FAST, slope_at, weights_at
 
 # the wheel loads at this step, before the contact has given them, from the last three steps
 # P0, P1, P2 (newest first): P = A0 P0 + A1 P1 + A2 P2 and dP/dt = (B0 P0 + B1 P1 + B2 P2) / dt,
@@ -34,7 +35,7 @@ EXTRAP_A = (3.0, -3.0, 1.0)
 EXTRAP_B = (2.5, -4.0, 1.5)
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def _seat_kinematics(m, tw, q, qd):
     """Rail quantities at every rail seat: ``tw.seat[b, i] = w_b(x_i) + 1j * w_b_dot(x_i)``: the
     modes plus the left-out modes' deflection under the wheel loads (``tw.wres``) and its rate
@@ -55,24 +56,23 @@ def _seat_kinematics(m, tw, q, qd):
             # Hermitian spectra of displacement (a, b) and velocity (ad, bd), packed as disp + i vel
             p[m.fold_pos[n]] += h * complex(a + bd, ad - bb)
             p[m.fold_neg[n]] += h * complex(a - bd, ad + bb)
-        wr, wv = tw.wres[b], tw.wrate[b]
+        wr, wi = tw.wres[b, 0], tw.wres[b, 1]
+        vr, vi = tw.wrate[b, 0], tw.wrate[b, 1]
         for r in range(ns // 2 + 1):
             rn = ns - r if r > 0 else 0
-            a, an = wr[r], wr[rn]
-            va, van = wv[r], wv[rn]
             # Hermitian parts of the one-sided displacement and rate spectra (real fields), packed as
             # displacement + i rate like the modes
-            d_re = 0.5 * (a.real + an.real)
-            d_im = 0.5 * (a.imag - an.imag)
-            v_re = 0.5 * (va.real + van.real)
-            v_im = 0.5 * (va.imag - van.imag)
+            d_re = 0.5 * (wr[r] + wr[rn])
+            d_im = 0.5 * (wi[r] - wi[rn])
+            v_re = 0.5 * (vr[r] + vr[rn])
+            v_im = 0.5 * (vi[r] - vi[rn])
             p[r] += complex(d_re - v_im, d_im + v_re)
             if rn != r:
                 p[rn] += complex(d_re + v_im, v_re - d_im)
         fft_inplace(p, m.fft_axes, -1.0)
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def _pad_elements(m, tw, q, qd):
     """Pad element forces without the left-out modes' series compliance, into ``tw.force``."""
     ns = m.n_sleepers
@@ -91,7 +91,7 @@ def _pad_elements(m, tw, q, qd):
             pf[3 * j + 2, i] = m.kpt * (th.real - ps) + m.cpt * (th.imag - psd)
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def _pad_coefficients(m, tw, dt):
     """Backward-Euler coefficients of the pads in series, per residue, for step ``dt`` (0: static)."""
     inv_h = 1.0 / dt if dt > 0.0 else 0.0
@@ -114,7 +114,7 @@ def _pad_coefficients(m, tw, dt):
     tw.pad_dt[0] = dt
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def _pads_in_series(m, tw, dt):
     """The pad element forces with the left-out modes in series, residue by residue (backward Euler
     of ``(I + K A) F + C A dF/dt = F0``; dt = 0: the quasi-static limit). Writes the forces' DFT
@@ -155,9 +155,10 @@ def _pads_in_series(m, tw, dt):
             fl = i11 * r1 + i12 * r2
             ft = i21 * r1 + i22 * r2
             tw.pad[b, r], tw.pad[b + 1, r], tw.pad[b + 2, r] = fv, fl, ft
-            tw.rail[b, r] = -fv
-            tw.rail[b + 1, r] = -fl
-            tw.rail[b + 2, r] = -ft + hf * fl
+            gt = -ft + hf * fl
+            tw.rail[b, 0, r], tw.rail[b, 1, r] = -fv.real, -fv.imag
+            tw.rail[b + 1, 0, r], tw.rail[b + 1, 1, r] = -fl.real, -fl.imag
+            tw.rail[b + 2, 0, r], tw.rail[b + 2, 1, r] = gt.real, gt.imag
     inv_n = 1.0 / ns
     for kind in range(3):
         gk = g[kind]
@@ -169,7 +170,7 @@ def _pads_in_series(m, tw, dt):
             tw.force[3 + kind, i] = gk[i].imag * inv_n
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def _foundation(m, tw, q, qd, acc):
     """Foundation accelerations into ``acc`` from the pad element forces ``tw.force``."""
     ns = m.n_sleepers
@@ -221,33 +222,33 @@ def _foundation(m, tw, q, qd, acc):
         acc[f0 + 4 * ns + i] = fb1 * m.inv_mass[f0 + 4 * ns + i]
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def _rail_modal_accelerations(m, tw, q, acc):
     """Free-beam stiffness and the projection of the pad forces (``tw.rail``) onto the rail modes."""
     for b in range(6):
-        g = tw.rail[b]
+        gr, gi = tw.rail[b, 0], tw.rail[b, 1]
         o = m.beam_offset[b]
         s = m.shape[b]
         w2 = m.omega2[b]
         nb = m.beam_n[b]
-        acc[o] = s[0] * g[0].real - w2[0] * q[o]
+        acc[o] = s[0] * gr[0] - w2[0] * q[o]
         for n in range(1, nb + 1):
-            gb = g[m.fold_pos[n]]
-            acc[o + n] = s[n] * gb.real - w2[n] * q[o + n]
-            acc[o + nb + n] = -s[n] * gb.imag - w2[n] * q[o + nb + n]
+            r = m.fold_pos[n]
+            acc[o + n] = s[n] * gr[r] - w2[n] * q[o + n]
+            acc[o + nb + n] = -s[n] * gi[r] - w2[n] * q[o + nb + n]
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _wheel_trig(m, c, s, x):
-    """``c[n] = cos(k_n x)``, ``s[n] = sin(k_n x)``, n = 0..n_max.
+@njit(**NO_NRT, cache=True, nogil=True, inline="always")
+def _wheel_trig(wave_step, c, s, x):
+    """``c[n] = cos(k_n x)``, ``s[n] = sin(k_n x)``, n = 0..n_max (the arrays' length), k_n = n wave_step.
 
     Eight seeds by angle addition, then ``e^{i(n+8)kx} = e^{inkx} e^{i8kx}`` in eight independent
     chains (vectorisable; round-off grows like n/8 ulp).
     """
-    kx = m.wave_step * x
+    kx = wave_step * x
     c1, s1 = math.cos(kx), math.sin(kx)
     c8, s8 = math.cos(8.0 * kx), math.sin(8.0 * kx)
-    top = m.n_max + 1
+    top = c.size
     c[0], s[0] = 1.0, 0.0
     for n in range(1, min(8, top)):
         c[n] = c[n - 1] * c1 - s[n - 1] * s1
@@ -257,7 +258,7 @@ def _wheel_trig(m, c, s, x):
         s[n] = s[n - 8] * c8 + c[n - 8] * s8
 
 
-@njit(cache=True, nogil=True, fastmath=True)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=True)
 def _add_point_loads(m, tw, b, k0, k1, k2, k3, f0, f1, f2, f3, acc):
     """Generalised forces of up to four point loads ``f0..f3`` on beam ``b`` at the positions of the slots
     ``k0..k3`` (their cos, sin tables), in one pass over the modes (a load of 0 adds nothing: fewer
@@ -274,7 +275,7 @@ def _add_point_loads(m, tw, b, k0, k1, k2, k3, f0, f1, f2, f3, acc):
         acc[o + nb + n] += s[n] * (s0[n] * f0 + s1[n] * f1 + s2[n] * f2 + s3[n] * f3)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(**NO_NRT, cache=True, nogil=True, inline="always")
 def _add_rail_loads(m, tw, j, k0, k1, k2, k3, z0, z1, z2, z3, y0, y1, y2, y3, t0, t1, t2, t3, acc):
     """Up to four wheels' loads on rail ``j`` (vertical ``z``, lateral ``y``, torque about the shear centre
     ``t``) at the positions of the slots ``k0..k3``: one pass per beam (:func:`_add_point_loads`)."""
@@ -283,7 +284,7 @@ def _add_rail_loads(m, tw, j, k0, k1, k2, k3, z0, z1, z2, z3, y0, y1, y2, y3, t0
     _add_point_loads(m, tw, 3 * j + 2, k0, k1, k2, k3, t0, t1, t2, t3, acc)
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def _point_values(m, c, sn, b, q, qd):
     """(value, rate) of beam ``b`` at the point of ``c, sn`` (cos, sin): its deflection (or twist) for
     coordinates ``q`` and for ``qd``. Four partial sums each, added in a fixed order (the dot products
@@ -317,32 +318,40 @@ def _point_values(m, c, sn, b, q, qd):
     return (v0 + v1) + (v2 + v3), (r0 + r1) + (r2 + r3)
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def _residue_value(g, u):
-    """``Re sum_r g_r u_r`` (the pads' left-out field at a wheel), with four partial sums."""
-    ns = g.size
+    """``Re sum_r g_r u_r`` (the pads' left-out field at a wheel), with four partial sums; ``g``, ``u``
+    (2, Ns): real and imaginary parts."""
+    ns = g.shape[1]
+    gr, gi, ur, ui = g[0], g[1], u[0], u[1]
     a0 = a1 = a2 = a3 = 0.0
     r = 0
     while r + 3 < ns:
-        a0 += g[r].real * u[r].real - g[r].imag * u[r].imag
-        a1 += g[r + 1].real * u[r + 1].real - g[r + 1].imag * u[r + 1].imag
-        a2 += g[r + 2].real * u[r + 2].real - g[r + 2].imag * u[r + 2].imag
-        a3 += g[r + 3].real * u[r + 3].real - g[r + 3].imag * u[r + 3].imag
+        a0 += gr[r] * ur[r] - gi[r] * ui[r]
+        a1 += gr[r + 1] * ur[r + 1] - gi[r + 1] * ui[r + 1]
+        a2 += gr[r + 2] * ur[r + 2] - gi[r + 2] * ui[r + 2]
+        a3 += gr[r + 3] * ur[r + 3] - gi[r + 3] * ui[r + 3]
         r += 4
     while r < ns:
-        a0 += g[r].real * u[r].real - g[r].imag * u[r].imag
+        a0 += gr[r] * ur[r] - gi[r] * ui[r]
         r += 1
     return (a0 + a1) + (a2 + a3)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(**NO_NRT, cache=True, nogil=True, inline="always")
 def wrap(m, x):
     """Position on the ring, in [0, L)."""
-    r = x % m.ring_length
-    return r if r >= 0.0 else r + m.ring_length
+    return _wrap(m.ring_length, x)
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True, inline="always")
+def _wrap(ring, x):
+    """Position on a ring of length ``ring``, in [0, ring)."""
+    r = x % ring
+    return r if r >= 0.0 else r + ring
+
+
+@njit(**NO_NRT, cache=True, nogil=True)
 def track_pads(m, tw, q, qd, wheel_x, wheel_rail, speed, dt, acc_out):
     """First half of the track's accelerations: rail seat kinematics, pad forces (with the
     left-out modes in series) and the foundation's accelerations into ``acc_out``.
@@ -360,32 +369,45 @@ def track_pads(m, tw, q, qd, wheel_x, wheel_rail, speed, dt, acc_out):
     _foundation(m, tw, q, qd, acc_out)
 
 
-@njit(cache=True, nogil=True)
-def _held_slot(tw, x):
-    """Index of the slot holding position ``x``, or -1."""
-    for k in range(tw.slot_x.size):
-        if tw.slot_x[k] == x:
+@njit(**NO_NRT, cache=True, nogil=True)
+def _held_slot(slot_x, x):
+    """Index of the slot holding position ``x`` (``slot_x``: the slots' positions), or -1."""
+    for k in range(slot_x.size):
+        if slot_x[k] == x:
             return k
     return -1
 
 
-@njit(cache=True, nogil=True)
-def _slot(m, tw, x):
-    """Index of the slot holding the wheel-pad couplings at position ``x`` (computed if not held, in the
-    slot used longest ago): both wheels of a wheelset, and the kinematics and loads of one step, share them."""
-    k = _held_slot(tw, x)
-    if k >= 0:
-        return k
-    k = tw.slot_next[0]
-    tw.slot_next[0] = (k + 1) % tw.slot_x.size
-    wheel_weights(m, x, tw.u[k])
-    tw.du_half[k] = math.nan  # the slope of the new position is computed when a step needs it (wheel_field)
-    _wheel_trig(m, tw.trig[k, 0], tw.trig[k, 1], x)
-    tw.slot_x[k] = x
+@njit(**NO_NRT, cache=True, nogil=True)
+def _fill_slot(slot_x, slot_next, u, du_half, trig, res_bay, roots, spacing, wave_step, x):
+    """Compute the couplings and the cos, sin tables of position ``x`` into the slot used longest ago; its index.
+    (The arrays, not the model and work: see :func:`_slot`.)"""
+    k = slot_next[0]
+    slot_next[0] = (k + 1) % slot_x.size
+    weights_at(res_bay, roots, spacing, x, u[k])
+    du_half[k] = math.nan  # the slope of the new position is computed when a step needs it (wheel_field)
+    _wheel_trig(wave_step, trig[k, 0], trig[k, 1], x)
+    slot_x[k] = x
     return k
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
+def _slot(m, tw, x):
+    """Index of the slot holding the wheel-pad couplings at position ``x`` (computed if not held, in the
+    slot used longest ago): both wheels of a wheelset, and the kinematics and loads of one step, share them.
+
+    Not for the per-wheel loops of a step: a compiled function that is called takes a reference to every
+    array of its tuple arguments and drops it on return (two atomic operations per array; the track model
+    and work hold about 35: 0.8 us per call), and inlined it does the same at every use. The loops look the
+    position up in ``tw.slot_x`` (:func:`_held_slot`) and call :func:`_fill_slot` with the arrays."""
+    k = _held_slot(tw.slot_x, x)
+    if k >= 0:
+        return k
+    return _fill_slot(tw.slot_x, tw.slot_next, tw.u, tw.du_half, tw.trig, m.res_bay, m.unit_roots, m.spacing,
+                      m.wave_step, x)
+
+
+@njit(**NO_NRT, cache=True, nogil=True)
 def set_wheel_loads(m, tw, fz, fy, mx, dt):
     """Record the wheel loads of this step (``tw.wload``) for the left-out field at the pads of the
     next steps (:func:`wheel_field`). ``dt`` > 0 (a step): they become the newest of the last three;
@@ -407,7 +429,7 @@ def set_wheel_loads(m, tw, fz, fy, mx, dt):
                     tw.wload[lv, w, f] = load
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
     """The left-out modes' deflection at the rail seats under the wheel loads at this step
     (``tw.wres``) and its rate (``tw.wrate``), for :func:`track_pads`.
@@ -430,34 +452,41 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
     nw = wheel_x.size
     if nw > wl.shape[1]:
         raise ValueError("wheel_field: more wheels than the track work keeps (flexrail.track.model.N_WHEEL)")
+    wres, wrate = tw.wres, tw.wrate
     for b in range(6):
-        for r in range(ns):
-            tw.wres[b, r] = 0.0
-            tw.wrate[b, r] = 0.0
+        for c in range(2):
+            for r in range(ns):
+                wres[b, c, r] = 0.0
+                wrate[b, c, r] = 0.0
+    # the arrays, bound once (the loop calls no function that takes the model or the work: _slot)
+    slot_x, slot_next, u_all, du_all, du_half, trig = tw.slot_x, tw.slot_next, tw.u, tw.du, tw.du_half, tw.trig
+    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.unit_roots, m.spacing, m.wave_step, m.ring_length
     for w in range(nw):
         b = 3 * wheel_rail[w]
-        x = wrap(m, wheel_x[w])
-        k = _slot(m, tw, x)
-        if tw.du_half[k] != half:  # both wheels of a wheelset share it
-            wheel_slope(m, x, half, tw.du[k])
-            tw.du_half[k] = half
-        u, du = tw.u[k], tw.du[k]
+        x = _wrap(ring, wheel_x[w])
+        k = _held_slot(slot_x, x)
+        if k < 0:
+            k = _fill_slot(slot_x, slot_next, u_all, du_half, trig, res_bay, roots, spacing, wave_step, x)
+        if du_half[k] != half:  # both wheels of a wheelset share it
+            slope_at(res_bay, roots, spacing, x, half, du_all[k])
+            du_half[k] = half
+        u, du = u_all[k], du_all[k]
         for f in range(3):
             load = a0 * wl[0, w, f] + a1 * wl[1, w, f] + a2 * wl[2, w, f]
             rate = b0 * wl[0, w, f] + b1 * wl[1, w, f] + b2 * wl[2, w, f]
             kin = vel * load
-            uf, df = u[f], du[f]
-            wr, wv = tw.wres[b + f], tw.wrate[b + f]
+            ur, ui, dr, di = u[f, 0], u[f, 1], du[f, 0], du[f, 1]
+            wr, wi = wres[b + f, 0], wres[b + f, 1]
+            vr, vi = wrate[b + f, 0], wrate[b + f, 1]
             for r in range(ns):
-                # conj(u) load and conj(u) rate + conj(du) v load, in real arithmetic (a float times a
-                # complex would be a complex product)
-                ur, ui = uf[r].real, uf[r].imag
-                dr, di = df[r].real, df[r].imag
-                wr[r] += complex(ur * load, -ui * load)
-                wv[r] += complex(ur * rate + dr * kin, -(ui * rate + di * kin))
+                # conj(u) load and conj(u) rate + conj(du) v load, part by part (the rows vectorise)
+                wr[r] += ur[r] * load
+                wi[r] += -ui[r] * load
+                vr[r] += ur[r] * rate + dr[r] * kin
+                vi[r] += -(ui[r] * rate + di[r] * kin)
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
     """Second half: the rail modes' accelerations under the pad forces and the wheel loads (fz
     downward, fy to the right, both at the top of the head, mx about X at the head reference point;
@@ -473,7 +502,7 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
             if wheel_rail[w] != j:
                 continue
             x = wrap(m, wheel_x[w])
-            k = _held_slot(tw, x)
+            k = _held_slot(tw.slot_x, x)
             # a pass holds only positions that stay in their slots: a position not held (a static evaluation
             # with more positions than slots) would take a slot that the pass may still read, so the pass
             # goes first
@@ -501,7 +530,7 @@ def track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, dt, acc_out):
         set_wheel_loads(m, tw, fz, fy, mx, dt)
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def track_accelerations(m, tw, q, qd, wheel_x, wheel_rail, fz, fy, mx, acc_out):
     """Static-evaluation accelerations ``acc_out`` (n_dof) of the track under wheel loads at fixed
     positions: :func:`set_wheel_loads`, :func:`track_pads` and :func:`track_rails` with dt = 0.
@@ -516,7 +545,7 @@ def track_accelerations(m, tw, q, qd, wheel_x, wheel_rail, fz, fy, mx, acc_out):
     track_rails(m, tw, q, wheel_x, wheel_rail, fz, fy, mx, 0.0, acc_out)
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def rail_kinematics(m, tw, q, qd, wheel_x, wheel_rail, out):
     """Rail motion at the contact points: ``out[w] = [z, z_dot, y, y_dot, roll, roll_dot]``.
 
@@ -527,18 +556,24 @@ def rail_kinematics(m, tw, q, qd, wheel_x, wheel_rail, out):
     (:func:`~flexrail.track.residual.residual_flexibility`, solved in series with the contact) and
     under the other wheels (a constant of the vehicle), and the rate of the left-out deflection.
     """
+    slot_x, slot_next, u_all, du_half, trig, rail = tw.slot_x, tw.slot_next, tw.u, tw.du_half, tw.trig, tw.rail
+    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.unit_roots, m.spacing, m.wave_step, m.ring_length
+    hh = m.h_head
     for w in range(wheel_x.size):
-        k = _slot(m, tw, wrap(m, wheel_x[w]))
-        c, sn = tw.trig[k, 0], tw.trig[k, 1]
+        x = _wrap(ring, wheel_x[w])
+        k = _held_slot(slot_x, x)
+        if k < 0:
+            k = _fill_slot(slot_x, slot_next, u_all, du_half, trig, res_bay, roots, spacing, wave_step, x)
+        c, sn = trig[k, 0], trig[k, 1]
         j = wheel_rail[w]
         zr, zrd = _point_values(m, c, sn, 3 * j, q, qd)
         yr, yrd = _point_values(m, c, sn, 3 * j + 1, q, qd)
         th, thd = _point_values(m, c, sn, 3 * j + 2, q, qd)
-        u = tw.u[k]
-        th += _residue_value(tw.rail[3 * j + 2], u[2])
-        out[w, 0] = zr + _residue_value(tw.rail[3 * j], u[0])
+        u = u_all[k]
+        th += _residue_value(rail[3 * j + 2], u[2])
+        out[w, 0] = zr + _residue_value(rail[3 * j], u[0])
         out[w, 1] = zrd
-        out[w, 2] = yr + _residue_value(tw.rail[3 * j + 1], u[1]) + m.h_head * th
-        out[w, 3] = yrd + m.h_head * thd
+        out[w, 2] = yr + _residue_value(rail[3 * j + 1], u[1]) + hh * th
+        out[w, 3] = yrd + hh * thd
         out[w, 4] = th
         out[w, 5] = thd

@@ -53,9 +53,9 @@ class TrackModel(NamedTuple):
     shape: np.ndarray           # (6, n_max+1) mass-normalised mode amplitude W_n (0 beyond N_b)
     omega2: np.ndarray          # (6, n_max+1) free-beam omega_n^2 [rad^2/s^2] (0 beyond N_b)
     residual: np.ndarray        # (6,) free-beam static point flexibility left out of each beam [m/N | rad/(N m)]
-    res_bay: np.ndarray         # (3, N_XI+1, Ns) complex: wheel-pad coupling table H_r(xi) of the left-out modes (residual.py)
+    res_bay: np.ndarray         # (3, N_XI+1, 2, Ns): wheel-pad coupling table H_r(xi) of the left-out modes, real and imaginary parts (residual.py)
     res_pad: np.ndarray         # (3, Ns): compliance A_r in series with the pads, per DFT residue (residual.py)
-    unit_roots: np.ndarray      # (Ns,) complex128: exp(2 pi i k / Ns)
+    unit_roots: np.ndarray      # (2, Ns): cos, sin(2 pi k / Ns)
     fnd_offset: int             # start of the foundation DOFs in q
     inv_mass: np.ndarray        # (n_dof,) inverse mass (1 for rail modes) [1/kg, 1/(kg m^2)]
     y_seat: np.ndarray          # (2,) lateral rail seat positions [m], left negative
@@ -98,12 +98,12 @@ class TrackWork(NamedTuple):
     spec: np.ndarray   # (3, Ns) complex128: packed transforms (two real arrays per complex FFT)
     trig: np.ndarray   # (N_SLOT, 2, n_max+1) float64: cos, sin(k_n x) at the slots' positions
     pad: np.ndarray    # (6, Ns) complex128: DFT of the pad element forces (state: relaxed in series, residual.py)
-    rail: np.ndarray   # (6, Ns) complex128: DFT of the pad forces on each rail beam
-    wres: np.ndarray   # (6, Ns) complex128: left-out deflection at the seats from the wheel loads, this step (one-sided spectrum)
-    wrate: np.ndarray  # (6, Ns) complex128: its rate (the wheels' motion and their loads' change)
+    rail: np.ndarray   # (6, 2, Ns): DFT of the pad forces on each rail beam, real and imaginary parts
+    wres: np.ndarray   # (6, 2, Ns): left-out deflection at the seats from the wheel loads, this step (one-sided spectrum, re / im)
+    wrate: np.ndarray  # (6, 2, Ns): its rate (the wheels' motion and their loads' change)
     wload: np.ndarray  # (N_LOAD_HISTORY, N_WHEEL, 3): wheel loads fz, fy, mx + h_head fy of the last steps, newest first (state)
-    u: np.ndarray      # (N_SLOT, 3, Ns) complex128: wheel-pad couplings at the last N_SLOT positions
-    du: np.ndarray     # (N_SLOT, 3, Ns) complex128: their mean slope along x over the step [1/m] (residual.wheel_slope)
+    u: np.ndarray      # (N_SLOT, 3, 2, Ns): wheel-pad couplings at the last N_SLOT positions (re / im)
+    du: np.ndarray     # (N_SLOT, 3, 2, Ns): their mean slope along x over the step [1/m] (residual.wheel_slope)
     slot_x: np.ndarray  # (N_SLOT,) the positions they are for (NaN: empty)
     du_half: np.ndarray  # (N_SLOT,) the half window du is for [m] (speed dt / 2; NaN: none yet for the slot's position)
     slot_next: np.ndarray  # (1,) int64: the slot to overwrite next
@@ -116,12 +116,18 @@ def new_track_work(model: "TrackModel") -> TrackWork:
     ns = model.n_sleepers
     c = np.complex128
     return TrackWork(np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns)), np.zeros((3, ns), dtype=c),
-                     np.zeros((N_SLOT, 2, model.n_max + 1)), np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns), dtype=c),
-                     np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, ns), dtype=c),
-                     np.zeros((N_LOAD_HISTORY, N_WHEEL, 3)), np.zeros((N_SLOT, 3, ns), dtype=c),
-                     np.zeros((N_SLOT, 3, ns), dtype=c), np.full(N_SLOT, np.nan), np.full(N_SLOT, np.nan),
+                     np.zeros((N_SLOT, 2, model.n_max + 1)), np.zeros((N_BEAM, ns), dtype=c), np.zeros((N_BEAM, 2, ns)),
+                     np.zeros((N_BEAM, 2, ns)), np.zeros((N_BEAM, 2, ns)),
+                     np.zeros((N_LOAD_HISTORY, N_WHEEL, 3)), np.zeros((N_SLOT, 3, 2, ns)),
+                     np.zeros((N_SLOT, 3, 2, ns)), np.full(N_SLOT, np.nan), np.full(N_SLOT, np.nan),
                      np.zeros(1, dtype=np.int64),
                      np.zeros((ns, 10)), np.full(1, np.nan))
+
+
+def _split(a: np.ndarray, axis: int) -> np.ndarray:
+    """The real and imaginary parts of ``a`` as a new axis ``axis`` (contiguous): the kernels' layout, whose
+    loops over the residues vectorise (a complex array's do not)."""
+    return np.ascontiguousarray(np.stack([a.real, a.imag], axis=axis))
 
 
 def ring_sleepers(track: TrackSpec) -> int:
@@ -182,6 +188,7 @@ def _assemble(track: TrackSpec) -> TrackModel:
     res_bay, res_pad = residual_tables(c, np.array([b.residual for b in fams]), ns)
     if track.left_out_modes == "point":  # only the wheel's own point residual (kept in model.residual)
         res_bay, res_pad = np.zeros_like(res_bay), np.zeros_like(res_pad)
+    roots = np.exp(2j * np.pi * np.arange(ns) / ns)
     inv_mass = np.ones(n_dof)
     for c in range(N_CELL):
         inv_mass[fnd + c * ns: fnd + (c + 1) * ns] = 1.0 / el.cell_mass[c]
@@ -190,8 +197,8 @@ def _assemble(track: TrackSpec) -> TrackModel:
     model = TrackModel(
         n_dof=n_dof, n_sleepers=ns, spacing=ls, ring_length=ring, n_max=n_max, beam_offset=beam_offset,
         beam_n=beam_n, wave_step=2.0 * math.pi / ring, shape=shape, omega2=omega2,
-        residual=np.array([b.residual for b in beams]), res_bay=res_bay, res_pad=res_pad,
-        unit_roots=np.exp(2j * np.pi * np.arange(ns) / ns), fnd_offset=fnd, inv_mass=inv_mass,
+        residual=np.array([b.residual for b in beams]), res_bay=_split(res_bay, 2), res_pad=res_pad,
+        unit_roots=_split(roots, 0), fnd_offset=fnd, inv_mass=inv_mass,
         y_seat=rail_seat_offsets(track), h_head=head_above_shear_centre(track),
         h_foot=foot_below_shear_centre(track),
         kpv=pad.kv, cpv=pad.cv, kpt=pad.kv * e2, cpt=pad.cv * e2, kpl=pad.kl, cpl=pad.cl,

@@ -101,14 +101,13 @@ def _pad_rows(model: TrackModel) -> list[tuple[int, int]]:
 def seat_deflection(model: TrackModel, wheel_x, wheel_rail, fz, fy, mx) -> np.ndarray:
     """(6, Ns): the left-out modes' deflection at the rail seats under wheel loads (explicit sums
     over the residues, no FFT)."""
-    from flexrail.track.residual import wheel_weights
+    from flexrail.track.residual import couplings
 
     ns = model.n_sleepers
     e = np.exp(2j * np.pi * np.outer(np.arange(ns), np.arange(ns)) / ns)  # e[i, r]
     d = np.zeros((6, ns))
-    u = np.zeros((3, ns), dtype=complex)
     for x, j, pz, py, m in zip(np.asarray(wheel_x) % model.ring_length, wheel_rail, fz, fy, mx):
-        wheel_weights.py_func(model, x, u)
+        u = couplings(model, x)
         for f, load in enumerate((pz, py, m + model.h_head * py)):
             d[3 * j + f] += (e @ np.conj(u[f])).real * load
     return d
@@ -200,7 +199,7 @@ def accelerations_with_residual(model, q, qd, wheel_x, wheel_rail, fz, fy, mx):
 def rail_kinematics_with_residual(model, q, qd, wheel_x, wheel_rail, pad) -> np.ndarray:
     """(nw, 6) rail kinematics at the wheels: the modes plus the left-out modes' deflection under
     the pad forces ``pad`` (6, Ns) (dense sums over the pads)."""
-    from flexrail.track.residual import wheel_weights
+    from flexrail.track.residual import couplings
 
     ns = model.n_sleepers
     on_rail = np.zeros((6, ns))
@@ -211,9 +210,8 @@ def rail_kinematics_with_residual(model, q, qd, wheel_x, wheel_rail, pad) -> np.
     e = np.exp(-2j * np.pi * np.outer(np.arange(ns), np.arange(ns)) / ns)  # DFT matrix e[r, i]
     spec = on_rail @ e.T
     out = np.zeros((np.size(wheel_x), 6))
-    u = np.zeros((3, ns), dtype=complex)
     for w, (x, j) in enumerate(zip(np.asarray(wheel_x) % model.ring_length, wheel_rail)):
-        wheel_weights.py_func(model, x, u)
+        u = couplings(model, x)
         res = [(spec[3 * j + f] * u[f]).sum().real for f in range(3)]
         val = [beam_basis(model, 3 * j + f, x)[0] @ v[beam_slice(model, 3 * j + f)] for v in (q, qd) for f in range(3)]
         z, y, th, zd, yd, thd = val

@@ -36,6 +36,8 @@ import math
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
+
 # contraction (FMA) and reciprocals only: no reassociation, so a result does not depend on how the
 # arrays happen to be aligned (a resumed run is bit for bit the uninterrupted one), and NaN and inf keep
 # their IEEE meaning (the run's checks rely on them)
@@ -109,87 +111,120 @@ def kernel_from_tables(model, d) -> np.ndarray:
     """``R_f(d)`` (3, nd) from the model's tables (the kernel's own evaluation, in NumPy)."""
     d = np.atleast_1d(np.asarray(d, dtype=float)) % model.ring_length
     out = np.zeros((3, d.size))
-    u = np.zeros((3, model.n_sleepers), dtype=complex)
     for i, x in enumerate(d):
-        wheel_weights.py_func(model, x, u)
-        out[:, i] = u.sum(axis=1).real
+        out[:, i] = couplings(model, x).sum(axis=1).real
     return out
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _bay_point(m, x):
-    """(bay p, table interval j, fraction a) of a position x in [0, L)."""
-    p = int(x / m.spacing)
-    if p >= m.n_sleepers:
-        p = m.n_sleepers - 1
-    t = (x - p * m.spacing) / m.spacing * N_XI
+@njit(**NO_NRT, cache=True, nogil=True, inline="always")
+def _bay_point(spacing, ns, x):
+    """(bay p, table interval j, fraction a) of a position x in [0, L), L = ns spacing."""
+    p = int(x / spacing)
+    if p >= ns:
+        p = ns - 1
+    t = (x - p * spacing) / spacing * N_XI
     j = int(t)
     if j >= N_XI:
         j = N_XI - 1
     return p, j, t - j
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(**NO_NRT, cache=True, nogil=True, inline="always")
 def _root_step(idx, p, ns):
     """The next unit-root index: (idx + p) mod ns, for 0 <= idx, p < ns (no integer division)."""
     idx += p
     return idx - ns if idx >= ns else idx
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _coupling(e, h0, h1, a):
-    """``e (h0 + a (h1 - h0))``: a table value interpolated and rotated by the bay's unit root ``e``, in real
-    arithmetic (a float times a complex is a complex product in Numba)."""
-    hr = h0.real + a * (h1.real - h0.real)
-    hi = h0.imag + a * (h1.imag - h0.imag)
-    return complex(e.real * hr - e.imag * hi, e.real * hi + e.imag * hr)
+# The kernels below take the model's arrays, not the model: a compiled function that is called (not inlined)
+# increfs and decrefs every array of a tuple argument (the track model holds about twenty), two atomic
+# operations each, which cost more than the sums themselves when the call is per wheel and step.
 
-
-@njit(cache=True, nogil=True, fastmath=FAST)
+@njit(**NO_NRT, cache=True, nogil=True)
 def wheel_weights(m, x, u):
-    """``u[f, r] = u_r(x)`` for f = vertical, lateral, torsion, at a position ``x`` in [0, L)
-    (linear interpolation in the bay)."""
-    ns = m.n_sleepers
-    p, j, a = _bay_point(m, x)
-    h = m.res_bay
+    """``u[f, 0, r] + 1j u[f, 1, r] = u_r(x)`` for f = vertical, lateral, torsion, at a position ``x`` in
+    [0, L) of the model ``m`` (:func:`weights_at`; :func:`couplings` gives the complex values)."""
+    weights_at(m.res_bay, m.unit_roots, m.spacing, x, u)
+
+
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
+def weights_at(h, roots, spacing, x, u):
+    """:func:`wheel_weights` from the model's table ``h`` (``res_bay``), its unit roots and the sleeper spacing:
+    the table interpolated linearly in the bay and rotated by the bay's unit root. The real and imaginary parts
+    are separate rows (the loops over the residues that read them then vectorise)."""
+    ns = u.shape[2]
+    p, j, a = _bay_point(spacing, ns, x)
+    er, ei = roots[0], roots[1]
     for f in range(3):
-        h0, h1 = h[f, j], h[f, j + 1]
-        uf = u[f]
+        h0r, h0i, h1r, h1i = h[f, j, 0], h[f, j, 1], h[f, j + 1, 0], h[f, j + 1, 1]
+        ur, ui = u[f, 0], u[f, 1]
         idx = 0
         for r in range(ns):
-            uf[r] = _coupling(m.unit_roots[idx], h0[r], h1[r], a)
+            hr = h0r[r] + a * (h1r[r] - h0r[r])
+            hi = h0i[r] + a * (h1i[r] - h0i[r])
+            c, s = er[idx], ei[idx]
+            ur[r] = c * hr - s * hi
+            ui[r] = c * hi + s * hr
             idx = _root_step(idx, p, ns)
 
 
-@njit(cache=True, nogil=True, fastmath=FAST)
+def couplings(model, x: float) -> np.ndarray:
+    """``u_r(x)`` (3, Ns) complex at ``x`` in [0, L) (NumPy, for references and tests: the kernels' rows of
+    real and imaginary parts, :func:`wheel_weights`, combined)."""
+    u = np.zeros((3, 2, model.n_sleepers))
+    wheel_weights.py_func(model, x, u)
+    return u[:, 0] + 1j * u[:, 1]
+
+
+def bay_table(model) -> np.ndarray:
+    """The coupling table ``H_r(xi)`` (3, N_XI + 1, Ns) complex, from the model's rows of real and imaginary
+    parts (``model.res_bay``)."""
+    return model.res_bay[:, :, 0] + 1j * model.res_bay[:, :, 1]
+
+
+@njit(**NO_NRT, cache=True, nogil=True)
 def wheel_slope(m, x, half, du):
-    """``du[f, r]``: the mean slope along x of ``u_r`` over ``[x - half, x + half]`` [1/m] (the secant;
-    the field's kink over a pad then enters a step in proportion to the part of the step after it);
-    ``half`` = 0 (a wheel that does not move, or a static evaluation): zero, the rate it multiplies is
-    zero."""
-    ns = m.n_sleepers
-    h = m.res_bay
+    """``du[f, 0, r] + 1j du[f, 1, r]``: the mean slope along x of ``u_r`` over ``[x - half, x + half]``
+    [1/m] (the secant; the field's kink over a pad then enters a step in proportion to the part of the
+    step after it); ``half`` = 0 (a wheel that does not move, or a static evaluation): zero, the rate it
+    multiplies is zero (:func:`slope_at`)."""
+    slope_at(m.res_bay, m.unit_roots, m.spacing, x, half, du)
+
+
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
+def slope_at(h, roots, spacing, x, half, du):
+    """:func:`wheel_slope` from the model's table ``h``, its unit roots and the sleeper spacing."""
+    ns = du.shape[2]
+    ring = ns * spacing
     if half <= 0.0:
         for f in range(3):
             for r in range(ns):
-                du[f, r] = 0.0
+                du[f, 0, r] = 0.0
+                du[f, 1, r] = 0.0
         return
-    pa, ja, aa = _bay_point(m, (x - half) % m.ring_length)
-    pb, jb, ab = _bay_point(m, (x + half) % m.ring_length)
+    pa, ja, aa = _bay_point(spacing, ns, (x - half) % ring)
+    pb, jb, ab = _bay_point(spacing, ns, (x + half) % ring)
     inv = 0.5 / half
+    er, ei = roots[0], roots[1]
     for f in range(3):
-        ha0, ha1, hb0, hb1 = h[f, ja], h[f, ja + 1], h[f, jb], h[f, jb + 1]
-        df = du[f]
+        a0r, a0i, a1r, a1i = h[f, ja, 0], h[f, ja, 1], h[f, ja + 1, 0], h[f, ja + 1, 1]
+        b0r, b0i, b1r, b1i = h[f, jb, 0], h[f, jb, 1], h[f, jb + 1, 0], h[f, jb + 1, 1]
+        dr, di = du[f, 0], du[f, 1]
         ia = 0
         ib = 0
         for r in range(ns):
-            d = _coupling(m.unit_roots[ib], hb0[r], hb1[r], ab) - _coupling(m.unit_roots[ia], ha0[r], ha1[r], aa)
-            df[r] = complex(d.real * inv, d.imag * inv)
+            har = a0r[r] + aa * (a1r[r] - a0r[r])
+            hai = a0i[r] + aa * (a1i[r] - a0i[r])
+            hbr = b0r[r] + ab * (b1r[r] - b0r[r])
+            hbi = b0i[r] + ab * (b1i[r] - b0i[r])
+            ca, sa, cb, sb = er[ia], ei[ia], er[ib], ei[ib]
+            dr[r] = ((cb * hbr - sb * hbi) - (ca * har - sa * hai)) * inv
+            di[r] = ((cb * hbi + sb * hbr) - (ca * hai + sa * har)) * inv
             ia = _root_step(ia, pa, ns)
             ib = _root_step(ib, pb, ns)
 
 
-@njit(cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True)
 def residual_flexibility(m, wheel_x, wheel_rail, out):
     """``out[w] = [r_vertical, r_lateral_head, r_torsion]``: the point residual of a wheel's own
     load (m/N, m/N, rad/(N m)), solved in series with the contact; it is the same at every position

@@ -22,6 +22,7 @@ import math
 
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.vehicle.layout import modes_base, wheelset_base
 
 # pose layout (wheel centre displacement and wheel orientation, track frame)
@@ -30,7 +31,7 @@ P_VY, P_VZ, P_VROLL, P_VYAW, P_VX, P_SPIN = 5, 6, 7, 8, 9, 10
 NPOSE = 11
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def wheel_pose(xv, vv, j, side, n_modes, seat_shape, seat_slope, speed, r0, b0, pose):
     """Fill ``pose`` (NPOSE) for wheel ``side`` (0 left, 1 right) of wheelset ``j``.
 
@@ -70,7 +71,7 @@ def wheel_pose(xv, vv, j, side, n_modes, seat_shape, seat_slope, speed, r0, b0, 
     pose[P_SPIN] = speed / r0 + vtheta
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def dummy_centre(pose, side, b0, out):
     """Centre of the dummy half-wheelset of this wheel: out = (y, z, roll, yaw) (paper Eq. 27)."""
     sigma = 2.0 * side - 1.0

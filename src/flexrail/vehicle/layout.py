@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 from numba import njit
 
+from flexrail._jit import NO_NRT
+
 N_BODY_DOF = 5
 N_RIGID = 35
 CARBODY = 0
@@ -33,13 +35,13 @@ Y, Z, ROLL, YAW, PITCH = range(5)
 SPIN = 4  # the fifth wheelset DOF
 
 
-@njit(cache=True, inline="always")
+@njit(**NO_NRT, cache=True, inline="always")
 def wheelset_base(j):
     """Index of the first rigid DOF (y) of wheelset j = 0..3 (compiled; the one place that knows it)."""
     return N_BODY_DOF * (3 + j)
 
 
-@njit(cache=True, inline="always")
+@njit(**NO_NRT, cache=True, inline="always")
 def modes_base(n_modes, j):
     """Index of the first bending coordinate (vertical mode 1) of wheelset j (compiled)."""
     return N_RIGID + 2 * n_modes * j

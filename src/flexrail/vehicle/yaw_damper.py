@@ -17,6 +17,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from flexrail._jit import NO_NRT
 from flexrail.config.vehicle import VehicleSpec
 from flexrail.vehicle.layout import VehicleLayout
 from flexrail.vehicle.suspension import VehicleGeometry, point_jacobian
@@ -42,7 +43,7 @@ def build_yaw_dampers(vehicle: VehicleSpec, layout: VehicleLayout) -> YawDampers
     return YawDampers(int(yd.enabled), rows, yd.series_stiffness, np.array(yd.velocities, float), np.array(yd.forces, float))
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def damper_velocity(force, velocities, forces):
     """Inverse of the odd force-velocity curve: the damper velocity that carries ``force``."""
     f = abs(force)
@@ -56,7 +57,7 @@ def damper_velocity(force, velocities, forces):
     return v if force >= 0.0 else -v
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def yaw_damper_forces(yd, elongation, xv, force_out, fv):
     """Element forces into force_out (4,) and their generalised forces subtracted from fv."""
     for d in range(4):
@@ -69,7 +70,7 @@ def yaw_damper_forces(yd, elongation, xv, force_out, fv):
             fv[i] -= yd.rows[d, i] * f
 
 
-@njit(cache=True)
+@njit(**NO_NRT, cache=True)
 def advance_elongation(yd, elongation, force, dt):
     """Explicit step of the damper elongations: e += dt f^-1(F)."""
     for d in range(4):
