@@ -403,7 +403,7 @@ def _slot(m, tw, x):
     k = _held_slot(tw.slot_x, x)
     if k >= 0:
         return k
-    return _fill_slot(tw.slot_x, tw.slot_next, tw.u, tw.du_half, tw.trig, m.res_bay, m.unit_roots, m.spacing,
+    return _fill_slot(tw.slot_x, tw.slot_next, tw.u, tw.du_half, tw.trig, m.res_bay, m.bay_roots, m.spacing,
                       m.wave_step, x)
 
 
@@ -460,7 +460,7 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
                 wrate[b, c, r] = 0.0
     # the arrays, bound once (the loop calls no function that takes the model or the work: _slot)
     slot_x, slot_next, u_all, du_all, du_half, trig = tw.slot_x, tw.slot_next, tw.u, tw.du, tw.du_half, tw.trig
-    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.unit_roots, m.spacing, m.wave_step, m.ring_length
+    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.bay_roots, m.spacing, m.wave_step, m.ring_length
     for w in range(nw):
         b = 3 * wheel_rail[w]
         x = _wrap(ring, wheel_x[w])
@@ -557,7 +557,7 @@ def rail_kinematics(m, tw, q, qd, wheel_x, wheel_rail, out):
     under the other wheels (a constant of the vehicle), and the rate of the left-out deflection.
     """
     slot_x, slot_next, u_all, du_half, trig, rail = tw.slot_x, tw.slot_next, tw.u, tw.du_half, tw.trig, tw.rail
-    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.unit_roots, m.spacing, m.wave_step, m.ring_length
+    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.bay_roots, m.spacing, m.wave_step, m.ring_length
     hh = m.h_head
     for w in range(wheel_x.size):
         x = _wrap(ring, wheel_x[w])

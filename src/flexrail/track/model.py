@@ -55,7 +55,7 @@ class TrackModel(NamedTuple):
     residual: np.ndarray        # (6,) free-beam static point flexibility left out of each beam [m/N | rad/(N m)]
     res_bay: np.ndarray         # (3, N_XI+1, 2, Ns): wheel-pad coupling table H_r(xi) of the left-out modes, real and imaginary parts (residual.py)
     res_pad: np.ndarray         # (3, Ns): compliance A_r in series with the pads, per DFT residue (residual.py)
-    unit_roots: np.ndarray      # (2, Ns): cos, sin(2 pi k / Ns)
+    bay_roots: np.ndarray       # (Ns, 2, Ns): [p, 0 / 1, r] = cos, sin(2 pi r p / Ns), the rotation of bay p's couplings
     fnd_offset: int             # start of the foundation DOFs in q
     inv_mass: np.ndarray        # (n_dof,) inverse mass (1 for rail modes) [1/kg, 1/(kg m^2)]
     y_seat: np.ndarray          # (2,) lateral rail seat positions [m], left negative
@@ -198,7 +198,7 @@ def _assemble(track: TrackSpec) -> TrackModel:
         n_dof=n_dof, n_sleepers=ns, spacing=ls, ring_length=ring, n_max=n_max, beam_offset=beam_offset,
         beam_n=beam_n, wave_step=2.0 * math.pi / ring, shape=shape, omega2=omega2,
         residual=np.array([b.residual for b in beams]), res_bay=_split(res_bay, 2), res_pad=res_pad,
-        unit_roots=_split(roots, 0), fnd_offset=fnd, inv_mass=inv_mass,
+        bay_roots=_split(roots[np.outer(np.arange(ns), np.arange(ns)) % ns], 1), fnd_offset=fnd, inv_mass=inv_mass,
         y_seat=rail_seat_offsets(track), h_head=head_above_shear_centre(track),
         h_foot=foot_below_shear_centre(track),
         kpv=pad.kv, cpv=pad.cv, kpt=pad.kv * e2, cpt=pad.cv * e2, kpl=pad.kl, cpl=pad.cl,

@@ -129,13 +129,6 @@ def _bay_point(spacing, ns, x):
     return p, j, t - j
 
 
-@njit(**NO_NRT, cache=True, nogil=True, inline="always")
-def _root_step(idx, p, ns):
-    """The next unit-root index: (idx + p) mod ns, for 0 <= idx, p < ns (no integer division)."""
-    idx += p
-    return idx - ns if idx >= ns else idx
-
-
 # The kernels below take the model's arrays, not the model: a compiled function that is called (not inlined)
 # increfs and decrefs every array of a tuple argument (the track model holds about twenty), two atomic
 # operations each, which cost more than the sums themselves when the call is per wheel and step.
@@ -144,28 +137,27 @@ def _root_step(idx, p, ns):
 def wheel_weights(m, x, u):
     """``u[f, 0, r] + 1j u[f, 1, r] = u_r(x)`` for f = vertical, lateral, torsion, at a position ``x`` in
     [0, L) of the model ``m`` (:func:`weights_at`; :func:`couplings` gives the complex values)."""
-    weights_at(m.res_bay, m.unit_roots, m.spacing, x, u)
+    weights_at(m.res_bay, m.bay_roots, m.spacing, x, u)
 
 
 @njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def weights_at(h, roots, spacing, x, u):
-    """:func:`wheel_weights` from the model's table ``h`` (``res_bay``), its unit roots and the sleeper spacing:
-    the table interpolated linearly in the bay and rotated by the bay's unit root. The real and imaginary parts
-    are separate rows (the loops over the residues that read them then vectorise)."""
+    """:func:`wheel_weights` from the model's table ``h`` (``res_bay``), its rotations per bay ``roots``
+    (``bay_roots``) and the sleeper spacing: the table interpolated linearly in the bay p and rotated by
+    ``exp(2 pi i r p / Ns)``. The real and imaginary parts are separate rows, and the rotations a row per bay
+    (a table lookup, not a recurrence over r), so the loops over the residues vectorise."""
     ns = u.shape[2]
     p, j, a = _bay_point(spacing, ns, x)
-    er, ei = roots[0], roots[1]
+    er, ei = roots[p, 0], roots[p, 1]
     for f in range(3):
         h0r, h0i, h1r, h1i = h[f, j, 0], h[f, j, 1], h[f, j + 1, 0], h[f, j + 1, 1]
         ur, ui = u[f, 0], u[f, 1]
-        idx = 0
         for r in range(ns):
             hr = h0r[r] + a * (h1r[r] - h0r[r])
             hi = h0i[r] + a * (h1i[r] - h0i[r])
-            c, s = er[idx], ei[idx]
+            c, s = er[r], ei[r]
             ur[r] = c * hr - s * hi
             ui[r] = c * hi + s * hr
-            idx = _root_step(idx, p, ns)
 
 
 def couplings(model, x: float) -> np.ndarray:
@@ -188,12 +180,12 @@ def wheel_slope(m, x, half, du):
     [1/m] (the secant; the field's kink over a pad then enters a step in proportion to the part of the
     step after it); ``half`` = 0 (a wheel that does not move, or a static evaluation): zero, the rate it
     multiplies is zero (:func:`slope_at`)."""
-    slope_at(m.res_bay, m.unit_roots, m.spacing, x, half, du)
+    slope_at(m.res_bay, m.bay_roots, m.spacing, x, half, du)
 
 
 @njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def slope_at(h, roots, spacing, x, half, du):
-    """:func:`wheel_slope` from the model's table ``h``, its unit roots and the sleeper spacing."""
+    """:func:`wheel_slope` from the model's table ``h``, its rotations per bay and the sleeper spacing."""
     ns = du.shape[2]
     ring = ns * spacing
     if half <= 0.0:
@@ -205,23 +197,19 @@ def slope_at(h, roots, spacing, x, half, du):
     pa, ja, aa = _bay_point(spacing, ns, (x - half) % ring)
     pb, jb, ab = _bay_point(spacing, ns, (x + half) % ring)
     inv = 0.5 / half
-    er, ei = roots[0], roots[1]
+    ear, eai, ebr, ebi = roots[pa, 0], roots[pa, 1], roots[pb, 0], roots[pb, 1]
     for f in range(3):
         a0r, a0i, a1r, a1i = h[f, ja, 0], h[f, ja, 1], h[f, ja + 1, 0], h[f, ja + 1, 1]
         b0r, b0i, b1r, b1i = h[f, jb, 0], h[f, jb, 1], h[f, jb + 1, 0], h[f, jb + 1, 1]
         dr, di = du[f, 0], du[f, 1]
-        ia = 0
-        ib = 0
         for r in range(ns):
             har = a0r[r] + aa * (a1r[r] - a0r[r])
             hai = a0i[r] + aa * (a1i[r] - a0i[r])
             hbr = b0r[r] + ab * (b1r[r] - b0r[r])
             hbi = b0i[r] + ab * (b1i[r] - b0i[r])
-            ca, sa, cb, sb = er[ia], ei[ia], er[ib], ei[ib]
+            ca, sa, cb, sb = ear[r], eai[r], ebr[r], ebi[r]
             dr[r] = ((cb * hbr - sb * hbi) - (ca * har - sa * hai)) * inv
             di[r] = ((cb * hbi + sb * hbr) - (ca * hai + sa * har)) * inv
-            ia = _root_step(ia, pa, ns)
-            ib = _root_step(ib, pb, ns)
 
 
 @njit(**NO_NRT, cache=True, nogil=True)
