@@ -396,10 +396,11 @@ def _slot(m, tw, x):
     """Index of the slot holding the wheel-pad couplings at position ``x`` (computed if not held, in the
     slot used longest ago): both wheels of a wheelset, and the kinematics and loads of one step, share them.
 
-    Not for the per-wheel loops of a step: a compiled function that is called takes a reference to every
-    array of its tuple arguments and drops it on return (two atomic operations per array; the track model
-    and work hold about 35: 0.8 us per call), and inlined it does the same at every use. The loops look the
-    position up in ``tw.slot_x`` (:func:`_held_slot`) and call :func:`_fill_slot` with the arrays."""
+    Not for the per-wheel loops of a step: with Numba's reference counting (off for flexrail's kernels where
+    Numba allows it, flexrail._jit) a compiled function that is called takes a reference to every array of
+    its tuple arguments and drops it on return (two atomic operations per array; the track model and work
+    hold about 35: 0.8 us per call), and inlined it does the same at every use. The loops look the position
+    up in ``tw.slot_x`` (:func:`_held_slot`) and call :func:`_fill_slot` with the arrays."""
     k = _held_slot(tw.slot_x, x)
     if k >= 0:
         return k

@@ -129,9 +129,9 @@ def _bay_point(spacing, ns, x):
     return p, j, t - j
 
 
-# The kernels below take the model's arrays, not the model: a compiled function that is called (not inlined)
-# increfs and decrefs every array of a tuple argument (the track model holds about twenty), two atomic
-# operations each, which cost more than the sums themselves when the call is per wheel and step.
+# The kernels below take the model's arrays, not the model: they are called per wheel and step, and with Numba's
+# reference counting (off for flexrail's kernels where Numba allows it, flexrail._jit) a call increfs and decrefs
+# every array of a tuple argument (the track model holds about twenty), which cost more than the sums themselves.
 
 @njit(**NO_NRT, cache=True, nogil=True)
 def wheel_weights(m, x, u):
