@@ -341,14 +341,8 @@ def _residue_value(g, u):
 @njit(**NO_NRT, cache=True, nogil=True, inline="always")
 def wrap(m, x):
     """Position on the ring, in [0, L)."""
-    return _wrap(m.ring_length, x)
-
-
-@njit(**NO_NRT, cache=True, nogil=True, inline="always")
-def _wrap(ring, x):
-    """Position on a ring of length ``ring``, in [0, ring)."""
-    r = x % ring
-    return r if r >= 0.0 else r + ring
+    r = x % m.ring_length
+    return r if r >= 0.0 else r + m.ring_length
 
 
 @njit(**NO_NRT, cache=True, nogil=True)
@@ -380,8 +374,7 @@ def _held_slot(slot_x, x):
 
 @njit(**NO_NRT, cache=True, nogil=True)
 def _fill_slot(slot_x, slot_next, u, du_half, trig, res_bay, roots, spacing, wave_step, x):
-    """Compute the couplings and the cos, sin tables of position ``x`` into the slot used longest ago; its index.
-    (The arrays, not the model and work: see :func:`_slot`.)"""
+    """Compute the couplings and the cos, sin tables of position ``x`` into the slot used longest ago; its index."""
     k = slot_next[0]
     slot_next[0] = (k + 1) % slot_x.size
     weights_at(res_bay, roots, spacing, x, u[k])
@@ -395,12 +388,7 @@ def _fill_slot(slot_x, slot_next, u, du_half, trig, res_bay, roots, spacing, wav
 def _slot(m, tw, x):
     """Index of the slot holding the wheel-pad couplings at position ``x`` (computed if not held, in the
     slot used longest ago): both wheels of a wheelset, and the kinematics and loads of one step, share them.
-
-    Not for the per-wheel loops of a step: with Numba's reference counting (off for flexrail's kernels where
-    Numba allows it, flexrail._jit) a compiled function that is called takes a reference to every array of
-    its tuple arguments and drops it on return (two atomic operations per array; the track model and work
-    hold about 35: 0.8 us per call), and inlined it does the same at every use. The loops look the position
-    up in ``tw.slot_x`` (:func:`_held_slot`) and call :func:`_fill_slot` with the arrays."""
+    (Called per wheel and step: cheap because the kernels count no references, flexrail._jit.)"""
     k = _held_slot(tw.slot_x, x)
     if k >= 0:
         return k
@@ -459,19 +447,14 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
             for r in range(ns):
                 wres[b, c, r] = 0.0
                 wrate[b, c, r] = 0.0
-    # the arrays, bound once (the loop calls no function that takes the model or the work: _slot)
-    slot_x, slot_next, u_all, du_all, du_half, trig = tw.slot_x, tw.slot_next, tw.u, tw.du, tw.du_half, tw.trig
-    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.bay_roots, m.spacing, m.wave_step, m.ring_length
     for w in range(nw):
         b = 3 * wheel_rail[w]
-        x = _wrap(ring, wheel_x[w])
-        k = _held_slot(slot_x, x)
-        if k < 0:
-            k = _fill_slot(slot_x, slot_next, u_all, du_half, trig, res_bay, roots, spacing, wave_step, x)
-        if du_half[k] != half:  # both wheels of a wheelset share it
-            slope_at(res_bay, roots, spacing, x, half, du_all[k])
-            du_half[k] = half
-        u, du = u_all[k], du_all[k]
+        x = wrap(m, wheel_x[w])
+        k = _slot(m, tw, x)
+        if tw.du_half[k] != half:  # both wheels of a wheelset share it
+            slope_at(m.res_bay, m.bay_roots, m.spacing, x, half, tw.du[k])
+            tw.du_half[k] = half
+        u, du = tw.u[k], tw.du[k]
         for f in range(3):
             load = a0 * wl[0, w, f] + a1 * wl[1, w, f] + a2 * wl[2, w, f]
             rate = b0 * wl[0, w, f] + b1 * wl[1, w, f] + b2 * wl[2, w, f]
@@ -557,20 +540,16 @@ def rail_kinematics(m, tw, q, qd, wheel_x, wheel_rail, out):
     (:func:`~flexrail.track.residual.residual_flexibility`, solved in series with the contact) and
     under the other wheels (a constant of the vehicle), and the rate of the left-out deflection.
     """
-    slot_x, slot_next, u_all, du_half, trig, rail = tw.slot_x, tw.slot_next, tw.u, tw.du_half, tw.trig, tw.rail
-    res_bay, roots, spacing, wave_step, ring = m.res_bay, m.bay_roots, m.spacing, m.wave_step, m.ring_length
+    rail = tw.rail
     hh = m.h_head
     for w in range(wheel_x.size):
-        x = _wrap(ring, wheel_x[w])
-        k = _held_slot(slot_x, x)
-        if k < 0:
-            k = _fill_slot(slot_x, slot_next, u_all, du_half, trig, res_bay, roots, spacing, wave_step, x)
-        c, sn = trig[k, 0], trig[k, 1]
+        k = _slot(m, tw, wrap(m, wheel_x[w]))
+        c, sn = tw.trig[k, 0], tw.trig[k, 1]
         j = wheel_rail[w]
         zr, zrd = _point_values(m, c, sn, 3 * j, q, qd)
         yr, yrd = _point_values(m, c, sn, 3 * j + 1, q, qd)
         th, thd = _point_values(m, c, sn, 3 * j + 2, q, qd)
-        u = u_all[k]
+        u = tw.u[k]
         th += _residue_value(rail[3 * j + 2], u[2])
         out[w, 0] = zr + _residue_value(rail[3 * j], u[0])
         out[w, 1] = zrd

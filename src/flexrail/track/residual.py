@@ -129,9 +129,8 @@ def _bay_point(spacing, ns, x):
     return p, j, t - j
 
 
-# The kernels below take the model's arrays, not the model: they are called per wheel and step, and with Numba's
-# reference counting (off for flexrail's kernels where Numba allows it, flexrail._jit) a call increfs and decrefs
-# every array of a tuple argument (the track model holds about twenty), which cost more than the sums themselves.
+# The kernels below take the model's arrays (wheel_weights and wheel_slope give them the model's): the rows they
+# read are then plain arguments of the loops over the residues.
 
 @njit(**NO_NRT, cache=True, nogil=True)
 def wheel_weights(m, x, u):
