@@ -131,6 +131,7 @@ def _pads_in_series(m, tw, dt):
     if tw.pad_dt[0] != dt:
         _pad_coefficients(m, tw, dt)
     pc = tw.pad_coef
+    pad, rail = tw.pad, tw.rail
     for r in range(ns):
         rn = (ns - r) % ns
         vd, vc = pc[r, 0], pc[r, 1]
@@ -138,27 +139,29 @@ def _pads_in_series(m, tw, dt):
         c11, c12, c21, c22 = pc[r, 6], pc[r, 7], pc[r, 8], pc[r, 9]
         for j in range(2):
             # unpack the two real transforms of each packed pair: left = (g_r + conj g_-r)/2,
-            # right = (g_r - conj g_-r)/(2i)
+            # right = (g_r - conj g_-r)/(2i); in real arithmetic (every coefficient is real, and a float times
+            # a complex is a complex product in Numba)
             if j == 0:
-                e0 = 0.5 * (g[0, r] + g[0, rn].conjugate())
-                e1 = 0.5 * (g[1, r] + g[1, rn].conjugate())
-                e2 = 0.5 * (g[2, r] + g[2, rn].conjugate())
+                e0r, e0i = 0.5 * (g[0, r].real + g[0, rn].real), 0.5 * (g[0, r].imag - g[0, rn].imag)
+                e1r, e1i = 0.5 * (g[1, r].real + g[1, rn].real), 0.5 * (g[1, r].imag - g[1, rn].imag)
+                e2r, e2i = 0.5 * (g[2, r].real + g[2, rn].real), 0.5 * (g[2, r].imag - g[2, rn].imag)
             else:
-                e0 = -0.5j * (g[0, r] - g[0, rn].conjugate())
-                e1 = -0.5j * (g[1, r] - g[1, rn].conjugate())
-                e2 = -0.5j * (g[2, r] - g[2, rn].conjugate())
+                e0r, e0i = 0.5 * (g[0, r].imag + g[0, rn].imag), -0.5 * (g[0, r].real - g[0, rn].real)
+                e1r, e1i = 0.5 * (g[1, r].imag + g[1, rn].imag), -0.5 * (g[1, r].real - g[1, rn].real)
+                e2r, e2i = 0.5 * (g[2, r].imag + g[2, rn].imag), -0.5 * (g[2, r].real - g[2, rn].real)
             b = 3 * j
-            fv = (e0 + vc * tw.pad[b, r]) * vd
-            pl, pt = tw.pad[b + 1, r], tw.pad[b + 2, r]
-            r1 = e1 + c11 * pl + c12 * pt
-            r2 = e2 + c21 * pl + c22 * pt
-            fl = i11 * r1 + i12 * r2
-            ft = i21 * r1 + i22 * r2
-            tw.pad[b, r], tw.pad[b + 1, r], tw.pad[b + 2, r] = fv, fl, ft
-            gt = -ft + hf * fl
-            tw.rail[b, 0, r], tw.rail[b, 1, r] = -fv.real, -fv.imag
-            tw.rail[b + 1, 0, r], tw.rail[b + 1, 1, r] = -fl.real, -fl.imag
-            tw.rail[b + 2, 0, r], tw.rail[b + 2, 1, r] = gt.real, gt.imag
+            pv, pl, pt = pad[b, r], pad[b + 1, r], pad[b + 2, r]
+            fvr, fvi = (e0r + vc * pv.real) * vd, (e0i + vc * pv.imag) * vd
+            r1r = e1r + c11 * pl.real + c12 * pt.real
+            r1i = e1i + c11 * pl.imag + c12 * pt.imag
+            r2r = e2r + c21 * pl.real + c22 * pt.real
+            r2i = e2i + c21 * pl.imag + c22 * pt.imag
+            flr, fli = i11 * r1r + i12 * r2r, i11 * r1i + i12 * r2i
+            ftr, fti = i21 * r1r + i22 * r2r, i21 * r1i + i22 * r2i
+            pad[b, r], pad[b + 1, r], pad[b + 2, r] = complex(fvr, fvi), complex(flr, fli), complex(ftr, fti)
+            rail[b, 0, r], rail[b, 1, r] = -fvr, -fvi
+            rail[b + 1, 0, r], rail[b + 1, 1, r] = -flr, -fli
+            rail[b + 2, 0, r], rail[b + 2, 1, r] = -ftr + hf * flr, -fti + hf * fli
     inv_n = 1.0 / ns
     for kind in range(3):
         gk = g[kind]
