@@ -284,6 +284,35 @@ def arithmetic_cost() -> None:
                     qr[g, o] = sr
                     qi[g, o] = si
 
+    from flexrail.track.residual import FAST
+
+    @njit(fastmath=FAST)
+    def step_split_ordered(lr, li, xr, xi, m1r, m1i, m2r, m2i, vr, vi, ur, ui, u1r, u1i, qr, qi, n_steps):
+        """The split layout with flexrail's kernel flags (contraction, no reassociation: the sums keep their
+        order, so the result does not depend on the arrays' alignment): the output transform by columns
+        (``vr``, ``vi`` given as (group, state, output)), so every inner loop is element-wise over a row."""
+        n_groups, n_states = xr.shape
+        n_out = qr.shape[1]
+        for _ in range(n_steps):
+            for g in range(n_groups):
+                for i in range(n_states):
+                    ar = lr[g, i] * xr[g, i] - li[g, i] * xi[g, i]
+                    xi[g, i] = lr[g, i] * xi[g, i] + li[g, i] * xr[g, i]
+                    xr[g, i] = ar
+                for j in range(ur.shape[1]):
+                    a, b, c, d = ur[g, j], ui[g, j], u1r[g, j], u1i[g, j]
+                    for i in range(n_states):
+                        xr[g, i] += m1r[g, j, i] * a - m1i[g, j, i] * b + m2r[g, j, i] * c - m2i[g, j, i] * d
+                        xi[g, i] += m1r[g, j, i] * b + m1i[g, j, i] * a + m2r[g, j, i] * d + m2i[g, j, i] * c
+                for o in range(n_out):
+                    qr[g, o] = 0.0
+                    qi[g, o] = 0.0
+                for i in range(n_states):
+                    a, b = xr[g, i], xi[g, i]
+                    for o in range(n_out):
+                        qr[g, o] += vr[g, i, o] * a - vi[g, i, o] * b
+                        qi[g, o] += vr[g, i, o] * b + vi[g, i, o] * a
+
     rng = np.random.default_rng(0)
 
     def c(*shape):
@@ -297,8 +326,13 @@ def arithmetic_cost() -> None:
         for k, a in enumerate(args):
             a = np.ascontiguousarray(np.swapaxes(a, 1, 2)) if k in (2, 3) else a  # input matrices by columns
             split += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
+        ordered = []  # the split arrays with the output matrix by columns too
+        for k, a in enumerate(args):
+            a = np.ascontiguousarray(np.swapaxes(a, 1, 2)) if k in (2, 3, 4) else a
+            ordered += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
         macs = n_groups * (n_states * (1 + 2 * n_in) + n_out * n_states)
-        for name, fn, a in (("complex", step, args), ("split, fastmath", step_split, tuple(split))):
+        for name, fn, a in (("complex", step, args), ("split, fastmath", step_split, tuple(split)),
+                            ("split, kernel flags (no reassociation)", step_split_ordered, tuple(ordered))):
             fn(*a, 2)
             best = min(_timed(fn, a, 2000) for _ in range(5))
             print(f"{n_groups} groups, {name}: {best * 1e6:.1f} us per step ({macs} complex multiply-adds, "
