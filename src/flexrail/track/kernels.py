@@ -26,7 +26,7 @@ from numba import njit
 
 from flexrail._jit import NO_NRT
 from flexrail.track.fft import fft_inplace
-from flexrail.track.residual import FAST, slope_at, weights_at
+from flexrail.track.residual import FAST, wheel_slope, wheel_weights
 
 # the wheel loads at this step, before the contact has given them, from the last three steps
 # P0, P1, P2 (newest first): P = A0 P0 + A1 P1 + A2 P2 and dP/dt = (B0 P0 + B1 P1 + B2 P2) / dt,
@@ -376,18 +376,6 @@ def _held_slot(slot_x, x):
 
 
 @njit(**NO_NRT, cache=True, nogil=True)
-def _fill_slot(slot_x, slot_next, u, du_half, trig, res_bay, roots, spacing, wave_step, x):
-    """Compute the couplings and the cos, sin tables of position ``x`` into the slot used longest ago; its index."""
-    k = slot_next[0]
-    slot_next[0] = (k + 1) % slot_x.size
-    weights_at(res_bay, roots, spacing, x, u[k])
-    du_half[k] = math.nan  # the slope of the new position is computed when a step needs it (wheel_field)
-    _wheel_trig(wave_step, trig[k, 0], trig[k, 1], x)
-    slot_x[k] = x
-    return k
-
-
-@njit(**NO_NRT, cache=True, nogil=True)
 def _slot(m, tw, x):
     """Index of the slot holding the wheel-pad couplings at position ``x`` (computed if not held, in the
     slot used longest ago): both wheels of a wheelset, and the kinematics and loads of one step, share them.
@@ -395,8 +383,13 @@ def _slot(m, tw, x):
     k = _held_slot(tw.slot_x, x)
     if k >= 0:
         return k
-    return _fill_slot(tw.slot_x, tw.slot_next, tw.u, tw.du_half, tw.trig, m.res_bay, m.bay_roots, m.spacing,
-                      m.wave_step, x)
+    k = tw.slot_next[0]
+    tw.slot_next[0] = (k + 1) % tw.slot_x.size
+    wheel_weights(m, x, tw.u[k])
+    tw.du_half[k] = math.nan  # the slope of the new position is computed when a step needs it (wheel_field)
+    _wheel_trig(m.wave_step, tw.trig[k, 0], tw.trig[k, 1], x)
+    tw.slot_x[k] = x
+    return k
 
 
 @njit(**NO_NRT, cache=True, nogil=True)
@@ -455,7 +448,7 @@ def wheel_field(m, tw, wheel_x, wheel_rail, speed, dt):
         x = wrap(m, wheel_x[w])
         k = _slot(m, tw, x)
         if tw.du_half[k] != half:  # both wheels of a wheelset share it
-            slope_at(m.res_bay, m.bay_roots, m.spacing, x, half, tw.du[k])
+            wheel_slope(m, x, half, tw.du[k])
             tw.du_half[k] = half
         u, du = tw.u[k], tw.du[k]
         for f in range(3):

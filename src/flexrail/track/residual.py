@@ -129,25 +129,17 @@ def _bay_point(spacing, ns, x):
     return p, j, t - j
 
 
-# The kernels below take the model's arrays (wheel_weights and wheel_slope give them the model's): the rows they
-# read are then plain arguments of the loops over the residues.
-
-@njit(**NO_NRT, cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def wheel_weights(m, x, u):
     """``u[f, 0, r] + 1j u[f, 1, r] = u_r(x)`` for f = vertical, lateral, torsion, at a position ``x`` in
-    [0, L) of the model ``m`` (:func:`weights_at`; :func:`couplings` gives the complex values)."""
-    weights_at(m.res_bay, m.bay_roots, m.spacing, x, u)
-
-
-@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
-def weights_at(h, roots, spacing, x, u):
-    """:func:`wheel_weights` from the model's table ``h`` (``res_bay``), its rotations per bay ``roots``
-    (``bay_roots``) and the sleeper spacing: the table interpolated linearly in the bay p and rotated by
-    ``exp(2 pi i r p / Ns)``. The real and imaginary parts are separate rows, and the rotations a row per bay
-    (a table lookup, not a recurrence over r), so the loops over the residues vectorise."""
-    ns = u.shape[2]
-    p, j, a = _bay_point(spacing, ns, x)
-    er, ei = roots[p, 0], roots[p, 1]
+    [0, L) of the model ``m`` (:func:`couplings` gives the complex values): the table ``m.res_bay``
+    interpolated linearly in the bay p and rotated by ``exp(2 pi i r p / Ns)`` (``m.bay_roots[p]``). The real
+    and imaginary parts are separate rows, and the rotations a row per bay (a table lookup, not a recurrence
+    over r), so the loops over the residues vectorise."""
+    ns = m.n_sleepers
+    h = m.res_bay
+    p, j, a = _bay_point(m.spacing, ns, x)
+    er, ei = m.bay_roots[p, 0], m.bay_roots[p, 1]
     for f in range(3):
         h0r, h0i, h1r, h1i = h[f, j, 0], h[f, j, 1], h[f, j + 1, 0], h[f, j + 1, 1]
         ur, ui = u[f, 0], u[f, 1]
@@ -173,20 +165,14 @@ def bay_table(model) -> np.ndarray:
     return model.res_bay[:, :, 0] + 1j * model.res_bay[:, :, 1]
 
 
-@njit(**NO_NRT, cache=True, nogil=True)
+@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
 def wheel_slope(m, x, half, du):
     """``du[f, 0, r] + 1j du[f, 1, r]``: the mean slope along x of ``u_r`` over ``[x - half, x + half]``
     [1/m] (the secant; the field's kink over a pad then enters a step in proportion to the part of the
     step after it); ``half`` = 0 (a wheel that does not move, or a static evaluation): zero, the rate it
-    multiplies is zero (:func:`slope_at`)."""
-    slope_at(m.res_bay, m.bay_roots, m.spacing, x, half, du)
-
-
-@njit(**NO_NRT, cache=True, nogil=True, fastmath=FAST)
-def slope_at(h, roots, spacing, x, half, du):
-    """:func:`wheel_slope` from the model's table ``h``, its rotations per bay and the sleeper spacing."""
-    ns = du.shape[2]
-    ring = ns * spacing
+    multiplies is zero."""
+    ns = m.n_sleepers
+    h, roots, spacing, ring = m.res_bay, m.bay_roots, m.spacing, m.ring_length
     if half <= 0.0:
         for f in range(3):
             for r in range(ns):
