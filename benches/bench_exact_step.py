@@ -259,6 +259,21 @@ def arithmetic_cost() -> None:
                         acc += vq[g, o, i] * xi[g, i]
                     q[g, o] = acc
 
+    # inlined into each split variant below, so it takes that variant's fastmath flags
+    @njit(inline="always")
+    def advance_split(g, lr, li, xr, xi, m1r, m1i, m2r, m2i, ur, ui, u1r, u1i):
+        """One group's diagonal propagation and its two input transforms (input matrices by columns, so the
+        rows vectorise), real and imaginary parts in separate arrays."""
+        for i in range(xr.shape[1]):
+            ar = lr[g, i] * xr[g, i] - li[g, i] * xi[g, i]
+            xi[g, i] = lr[g, i] * xi[g, i] + li[g, i] * xr[g, i]
+            xr[g, i] = ar
+        for j in range(ur.shape[1]):
+            a, b, c, d = ur[g, j], ui[g, j], u1r[g, j], u1i[g, j]
+            for i in range(xr.shape[1]):
+                xr[g, i] += m1r[g, j, i] * a - m1i[g, j, i] * b + m2r[g, j, i] * c - m2i[g, j, i] * d
+                xi[g, i] += m1r[g, j, i] * b + m1i[g, j, i] * a + m2r[g, j, i] * d + m2i[g, j, i] * c
+
     @njit(fastmath=True)
     def step_split(lr, li, xr, xi, m1r, m1i, m2r, m2i, vr, vi, ur, ui, u1r, u1i, qr, qi, n_steps):
         """The same with real and imaginary parts in separate arrays, the input matrices by columns, so the
@@ -266,15 +281,7 @@ def arithmetic_cost() -> None:
         n_groups, n_states = xr.shape
         for _ in range(n_steps):
             for g in range(n_groups):
-                for i in range(n_states):
-                    ar = lr[g, i] * xr[g, i] - li[g, i] * xi[g, i]
-                    xi[g, i] = lr[g, i] * xi[g, i] + li[g, i] * xr[g, i]
-                    xr[g, i] = ar
-                for j in range(ur.shape[1]):
-                    a, b, c, d = ur[g, j], ui[g, j], u1r[g, j], u1i[g, j]
-                    for i in range(n_states):
-                        xr[g, i] += m1r[g, j, i] * a - m1i[g, j, i] * b + m2r[g, j, i] * c - m2i[g, j, i] * d
-                        xi[g, i] += m1r[g, j, i] * b + m1i[g, j, i] * a + m2r[g, j, i] * d + m2i[g, j, i] * c
+                advance_split(g, lr, li, xr, xi, m1r, m1i, m2r, m2i, ur, ui, u1r, u1i)
                 for o in range(vr.shape[1]):
                     sr = 0.0
                     si = 0.0
@@ -295,15 +302,7 @@ def arithmetic_cost() -> None:
         n_out = qr.shape[1]
         for _ in range(n_steps):
             for g in range(n_groups):
-                for i in range(n_states):
-                    ar = lr[g, i] * xr[g, i] - li[g, i] * xi[g, i]
-                    xi[g, i] = lr[g, i] * xi[g, i] + li[g, i] * xr[g, i]
-                    xr[g, i] = ar
-                for j in range(ur.shape[1]):
-                    a, b, c, d = ur[g, j], ui[g, j], u1r[g, j], u1i[g, j]
-                    for i in range(n_states):
-                        xr[g, i] += m1r[g, j, i] * a - m1i[g, j, i] * b + m2r[g, j, i] * c - m2i[g, j, i] * d
-                        xi[g, i] += m1r[g, j, i] * b + m1i[g, j, i] * a + m2r[g, j, i] * d + m2i[g, j, i] * c
+                advance_split(g, lr, li, xr, xi, m1r, m1i, m2r, m2i, ur, ui, u1r, u1i)
                 for o in range(n_out):
                     qr[g, o] = 0.0
                     qi[g, o] = 0.0
@@ -312,6 +311,14 @@ def arithmetic_cost() -> None:
                     for o in range(n_out):
                         qr[g, o] += vr[g, i, o] * a - vi[g, i, o] * b
                         qi[g, o] += vr[g, i, o] * b + vi[g, i, o] * a
+
+    def split_parts(arrays, by_columns):
+        """Real and imaginary parts of each array, in turn; those at the indices ``by_columns`` transposed."""
+        out = []
+        for k, a in enumerate(arrays):
+            a = np.swapaxes(a, 1, 2) if k in by_columns else a
+            out += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
+        return tuple(out)
 
     rng = np.random.default_rng(0)
 
@@ -322,17 +329,11 @@ def arithmetic_cost() -> None:
     for n_groups in (100, 51):
         args = (c(n_groups, n_states), c(n_groups, n_states), c(n_groups, n_states, n_in), c(n_groups, n_states, n_in),
                 c(n_groups, n_out, n_states), c(n_groups, n_in), c(n_groups, n_in), c(n_groups, n_out))
-        split = []
-        for k, a in enumerate(args):
-            a = np.ascontiguousarray(np.swapaxes(a, 1, 2)) if k in (2, 3) else a  # input matrices by columns
-            split += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
-        ordered = []  # the split arrays with the output matrix by columns too
-        for k, a in enumerate(args):
-            a = np.ascontiguousarray(np.swapaxes(a, 1, 2)) if k in (2, 3, 4) else a
-            ordered += [np.ascontiguousarray(a.real), np.ascontiguousarray(a.imag)]
+        split = split_parts(args, (2, 3))  # the input matrices by columns
+        ordered = split_parts(args, (2, 3, 4))  # ... and the output matrix too
         macs = n_groups * (n_states * (1 + 2 * n_in) + n_out * n_states)
-        for name, fn, a in (("complex", step, args), ("split, fastmath", step_split, tuple(split)),
-                            ("split, kernel flags (no reassociation)", step_split_ordered, tuple(ordered))):
+        for name, fn, a in (("complex", step, args), ("split, fastmath", step_split, split),
+                            ("split, kernel flags (no reassociation)", step_split_ordered, ordered)):
             fn(*a, 2)
             best = min(_timed(fn, a, 2000) for _ in range(5))
             print(f"{n_groups} groups, {name}: {best * 1e6:.1f} us per step ({macs} complex multiply-adds, "
