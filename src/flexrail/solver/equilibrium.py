@@ -46,18 +46,29 @@ def _accelerations(sim, st: State, ws: Workspace, tw: TrackWork) -> None:
 
 
 def _solve_vehicle(sim, st: State, ws: Workspace, tw: TrackWork, free: np.ndarray) -> None:
+    """Solve the ``free`` DOFs for zero generalised force, M a = 0 (forces [N], moments [N m], modal forces).
+
+    The residual is the force, not the acceleration: in accelerations a heavy body's residual is
+    smaller by its mass, so a root finder stalls on it (the car body's yaw with one out-of-round
+    wheel stopped at 0.0027 rad/s^2, a 5.6 kN m moment). Converged when every residual is below
+    1e-6 P0 (a moment over 1 m), the tolerance of the load iteration of :func:`initial_state`."""
+    mass = 1.0 / sim.kvehicle.inv_mass[free]
+    tol = 1e-6 * sim.vehicle.static_wheel_load
+
     def residual(u):
         st.xv[free] = u
         _accelerations(sim, st, ws, tw)
-        return st.av[free].copy()
+        return mass * st.av[free]
 
     sol = root(residual, st.xv[free].copy(), method="hybr")
-    if np.max(np.abs(sol.fun)) > 1e-5:  # Powell's hybrid method can stall on the Hertz kink: retry
+    if np.max(np.abs(sol.fun)) > tol:  # Powell's hybrid method can stall on the Hertz kink: retry
         sol = root(residual, st.xv[free].copy() if not np.all(np.isfinite(sol.x)) else sol.x, method="lm",
                    options={"xtol": 1e-14, "ftol": 1e-14})
-    if np.max(np.abs(sol.fun)) > 1e-5:
-        raise SimulationDiverged(f"static equilibrium not found: {sol.message} (max residual "
-                                 f"{np.max(np.abs(sol.fun)):.3g} m/s^2); check masses, stiffnesses and profiles")
+    if not np.max(np.abs(sol.fun)) <= tol:
+        worst = int(free[np.nanargmax(np.abs(sol.fun))]) if np.any(np.isfinite(sol.fun)) else int(free[0])
+        raise SimulationDiverged(f"static equilibrium not found: {sol.message} (largest residual "
+                                 f"{np.max(np.abs(sol.fun)):.3g} N or N m, allowed {tol:.3g}, on vehicle DOF "
+                                 f"{VehicleLayout(sim.vehicle.n_modes).names()[worst]}); check masses, stiffnesses and profiles")
     st.xv[free] = sol.x
 
 
