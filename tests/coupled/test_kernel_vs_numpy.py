@@ -29,7 +29,7 @@ def test_kernel_matches_numpy_reference():
     # undeformed axles at the start (bending transient), a yawed bogie and sleeper passing excite
     # every DOF, the yaw dampers included
     spec = load_config(overrides=[*IDEAL, "solver.start=reference", "solver.duration=0.05",
-                                  "track.window_length=19.2"])
+                                  "track.window_length=21.6"])  # 36 sleepers: small, still longer than the car
     sim = build_simulation(spec)
     st, ws, _ = initial_state(sim)
     st.xv[8] = 2e-3  # bogie 1 yawed by 2 mrad: lateral and yaw motion, yaw dampers loaded

@@ -175,7 +175,7 @@ def test_cached_random_irregularity_equals_the_series(cache_dir):
 
 
 def test_cached_build_simulation_equals_an_uncached_one(cache_dir, monkeypatch):
-    overrides = ["track.window_length=20", "solver.duration=0.5"]
+    overrides = ["track.window_length=21.6", "solver.duration=0.5"]
     spec = load_config(overrides=overrides)
     monkeypatch.setenv("FLEXRAIL_CACHE_DIR", "")
     fresh = B.build_simulation(spec)

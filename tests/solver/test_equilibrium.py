@@ -39,3 +39,4 @@ def test_one_sided_wheel_defect_at_the_contact_starts_in_equilibrium(defect):
     spins = layout.dofs(SPIN, range(3, 7))
     force = np.delete(st.av / sim.kvehicle.inv_mass, spins)
     assert np.max(np.abs(force)) < 1e-6 * sim.vehicle.static_wheel_load
+

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 from functools import lru_cache
 from typing import NamedTuple
 
@@ -29,6 +30,13 @@ from flexrail.vehicle.model import VehicleModel, build_vehicle
 from flexrail.vehicle.yaw_damper import YawDampers, build_yaw_dampers
 
 START_MARGIN = 5.0  # [m] rear wheelset starts this far into the irregularity record
+log = logging.getLogger("flexrail")
+
+# [m] Least clear track between the car's last and first wheelsets around the ring for which the ring is not
+# flagged: the wheel-rail forces on the random track then differ from a 120 m ring's by at most 0.1 % of their
+# range (docs/validation/track.md, the ring around the car: 46 N of 43 kN at a 27.5 m gap, 306 N at 17.9 m,
+# 1.3 kN at 10.7 m, 22 kN at 0.5 m).
+RING_GAP_MIN = 25.0
 FADE_IN = 10.0  # [m] the irregularity is faded in over this length ahead of the front wheelset
 NORMAL_CODES = {"zhai_conical": NORMAL_ZHAI_CONICAL, "zhai_worn": NORMAL_ZHAI_WORN, "hertz": NORMAL_HERTZ}
 CREEP_CODES = CREEP_MODELS  # she, kalker_linear, fastsim, polach
@@ -155,6 +163,23 @@ def wheel_flexibility(track: TrackModel, wheelset_x: np.ndarray) -> np.ndarray:
     return out
 
 
+def _check_ring(spec: FlexrailSpec, vehicle: VehicleModel, track: TrackModel) -> None:
+    """Refuse a ring that cannot hold the car (its wheelsets would meet their own images around it); warn when
+    the clear track between the last and the first wheelset is shorter than :data:`RING_GAP_MIN`."""
+    span = float(np.max(vehicle.wheelset_x) - np.min(vehicle.wheelset_x))
+    gap = track.ring_length - span
+    if gap <= 0.0:
+        raise ConfigError(
+            f"track.window_length = {spec.track.window_length:g} m: the ring ({track.n_sleepers} sleepers, "
+            f"{track.ring_length:g} m) is not longer than the car's wheelset span {span:g} m, so the wheels would "
+            f"overlap their own images around it; use track.window_length >= {span + RING_GAP_MIN:g} m")
+    if gap < RING_GAP_MIN:
+        log.warning("track.window_length = %g m leaves %.1f m of track between the car's last and first wheelsets "
+                    "around the ring (%d sleepers, %g m): the wheels feel each other around it (at 17.9 m the forces "
+                    "differ by 0.7 %% of their range from a long track); use track.window_length >= %g m for "
+                    "0.1 %%", spec.track.window_length, gap, track.n_sleepers, track.ring_length, span + RING_GAP_MIN)
+
+
 def build_simulation(spec: FlexrailSpec) -> Simulation:
     """Vehicle, track, contact table, irregularity and defect tables of ``spec``.
 
@@ -166,6 +191,7 @@ def build_simulation(spec: FlexrailSpec) -> Simulation:
     track = _track(spec.track.modal_json())
     g = spec.vehicle.geometry
     table = _table(spec.contact.model_dump_json(), g.wheel_radius, g.half_rolling_circle_distance)
+    _check_ring(spec, vehicle, track)
     x_start = front_start(spec)
     _check_defects(spec, x_start + FADE_IN)
     n_steps = int(round(spec.solver.duration / spec.solver.time_step))
