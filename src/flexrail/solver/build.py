@@ -180,6 +180,21 @@ def _check_ring(spec: FlexrailSpec, vehicle: VehicleModel, track: TrackModel) ->
                     "0.1 %%", spec.track.window_length, gap, track.n_sleepers, track.ring_length, span + RING_GAP_MIN)
 
 
+def _check_record(spec: FlexrailSpec, n_steps: int) -> None:
+    """Refuse a run that takes no step or records no row (after the settling time)."""
+    sv, every = spec.solver, spec.output.decimation
+    if n_steps < 1:
+        raise ConfigError(f"solver.duration = {sv.duration:g} s is shorter than half a time step (solver.time_step = "
+                          f"{sv.time_step:g} s): the run would take no step; use solver.duration >= {sv.time_step:g} s")
+    from flexrail.results.store import kept_row_count
+
+    if kept_row_count(n_steps // every, every, sv.time_step, sv.settling_time) < 1:
+        raise ConfigError(
+            f"output.decimation = {every} records every {every}-th step, and the run has {n_steps} steps "
+            f"(solver.duration / solver.time_step) with solver.settling_time = {sv.settling_time:g} s: no row would "
+            f"be recorded; use output.decimation <= {max(1, n_steps)} or a longer solver.duration")
+
+
 def build_simulation(spec: FlexrailSpec) -> Simulation:
     """Vehicle, track, contact table, irregularity and defect tables of ``spec``.
 
@@ -202,6 +217,7 @@ def build_simulation(spec: FlexrailSpec) -> Simulation:
     wdef = wheel_defect_arrays(spec.excitation, g.wheel_radius)
     if spec.solver.settling_time >= spec.solver.duration:
         raise ConfigError(f"solver.settling_time = {spec.solver.settling_time} s must be below solver.duration = {spec.solver.duration} s")
+    _check_record(spec, n_steps)
     yd = build_yaw_dampers(spec.vehicle, VehicleLayout(spec.axle.n_modes))
     kveh, cp = kernel_vehicle(vehicle), contact_parameters(spec)
     z, wtable = np.ascontiguousarray(z), np.ascontiguousarray(wdef.table)
