@@ -34,8 +34,8 @@ log = logging.getLogger("flexrail")
 
 # [m] Least clear track between the car's last and first wheelsets around the ring for which the ring is not
 # flagged: the wheel-rail forces on the random track then differ from a 120 m ring's by at most 0.1 % of their
-# range (docs/validation/track.md, the ring around the car: 46 N of 43 kN at a 27.5 m gap, 306 N at 17.9 m,
-# 1.3 kN at 10.7 m, 22 kN at 0.5 m).
+# range (docs/validation/track.md, the ring around the car, the default basis and step: 45 N of 41 kN at a
+# 27.5 m gap, 282 N at 17.9 m, 1.3 kN at 10.7 m, 11.5 kN at 1.1 m).
 RING_GAP_MIN = 25.0
 FADE_IN = 10.0  # [m] the irregularity is faded in over this length ahead of the front wheelset
 NORMAL_CODES = {"zhai_conical": NORMAL_ZHAI_CONICAL, "zhai_worn": NORMAL_ZHAI_WORN, "hertz": NORMAL_HERTZ}
