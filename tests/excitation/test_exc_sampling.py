@@ -14,7 +14,7 @@ from scipy.signal import periodogram, welch
 
 from flexrail.config.excitation import IrregularitySpec
 from flexrail.excitation import COMPONENTS, rail_irregularity_arrays, sample, series_variance, spectrum
-from flexrail.excitation.sampling import component_on_grid, series_coefficients
+from flexrail.excitation.sampling import _ANCHOR, component_on_grid, series_coefficients
 
 from exc_reference_formulas import CHINA, china_formula, fra_f, german_height_f
 
@@ -185,7 +185,7 @@ def _term_by_term(x0, dx, n, freq, amp, phase, z, dz):
             th = w * (x0 + i * dx) + phase[k]
             c = math.cos(th)
             s = math.sin(th)
-            m = min(n, i + 64)
+            m = min(n, i + _ANCHOR)
             for j in range(i, m):
                 z[j] += a * c
                 dz[j] -= a * w * s
@@ -206,3 +206,22 @@ def test_blocked_series_is_bit_for_bit_the_term_by_term_sum(n_terms, n, x0, dx):
     _series_on_grid(x0, dx, n, *args, *got)
     for r, g in zip(ref, got):
         assert np.array_equal(r.view(np.uint64), g.view(np.uint64))
+
+
+def test_series_on_grid_matches_direct_evaluation():
+    # Independent reference: each term's cos and sin evaluated directly at every point (NumPy). The kernel
+    # rotates them from a direct value every _ANCHOR (256) points; each rotation adds a relative error of
+    # about 1e-16, so after 256 of them a term is off by < 1e-13 of its amplitude, and 3892 terms of random
+    # phase add up to < 1e-11 of the series' rms [measured: 2e-13].
+    from flexrail.excitation.sampling import _series_on_grid
+
+    freq, amp, phase = series_coefficients(spectrum("china_hsr"), "alignment", BAND, 3)
+    n, x0, dx = 3000, 37.0, 0.05
+    x = x0 + dx * np.arange(n)
+    th = 2 * np.pi * freq[:, None] * x[None, :] + phase[:, None]
+    z_ref = np.sum(amp[:, None] * np.cos(th), axis=0)
+    dz_ref = -np.sum((amp * 2 * np.pi * freq)[:, None] * np.sin(th), axis=0)
+    z, dz = np.zeros(n), np.zeros(n)
+    _series_on_grid(x0, dx, n, freq, amp, phase, z, dz)
+    assert np.max(np.abs(z - z_ref)) < 1e-11 * np.std(z_ref)
+    assert np.max(np.abs(dz - dz_ref)) < 1e-11 * np.std(dz_ref)

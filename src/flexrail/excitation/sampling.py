@@ -20,7 +20,7 @@ from numba import njit
 from flexrail.excitation.spectra import COMPONENTS, Spectrum
 
 FREQUENCY_STEP = 1.0 / 4096.0  # 1/m: bin width of the series (line spacing ~ 2.4e-4 1/m)
-_ANCHOR = 64  # recompute cos/sin directly every _ANCHOR samples (rotation recurrence between)
+_ANCHOR = 256  # recompute cos/sin directly every _ANCHOR samples (rotation recurrence between)
 _BLOCK = 4  # terms evaluated side by side (the full block is written out for 4)
 
 
