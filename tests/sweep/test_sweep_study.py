@@ -103,3 +103,14 @@ def test_load_study_reads_toml_relative_to_its_folder(tmp_path):
     assert [c.labels for c in plan.cases] == [(("speed", "60"),), (("speed", "70"),)]
     with pytest.raises(ConfigError, match="does not exist"):
         load_study(tmp_path / "missing.toml")
+
+
+def test_a_bad_metric_is_reported_once_not_again_as_an_empty_list(tmp_path):
+    # pydantic drops the failing item and then also fails the list's min_length rule; only the item's error is
+    # the user's problem
+    with pytest.raises(ConfigError) as err:
+        tiny_study(tmp_path, metrics=[{"name": "m", "variable": "wheel_rail_vertical_force", "stat": "median"}])
+    assert "stat 'median' is not known" in str(err.value)
+    assert "at least 1 item" not in str(err.value)
+    with pytest.raises(ConfigError, match="at least 1 item"):  # an empty list is still refused
+        tiny_study(tmp_path, metrics=[])

@@ -302,7 +302,12 @@ class Study(StudyModel):
 
 def _format_error(exc: ValidationError, source: str) -> str:
     lines = [f"invalid study ({source}):"]
-    for err in exc.errors():
+    errors = exc.errors()
+    # an error inside a list also fails the list's length rule (pydantic drops the bad item): keep the inner one
+    inner = [tuple(e["loc"]) for e in errors]
+    errors = [e for e in errors if not (e["type"] == "too_short"
+                                        and any(len(o) > len(e["loc"]) and o[:len(e["loc"])] == tuple(e["loc"]) for o in inner))]
+    for err in errors:
         dotted = ".".join(str(p) for p in err["loc"]) or "(top level)"
         msg = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
