@@ -68,6 +68,13 @@ def test_quantity_strings_are_converted_to_si():
         ("vehicle.carbody.mas=3e4", ["vehicle.carbody.mas", "unknown key", "did you mean 'mass'"]),
         ("solver.speed=300 kg", ["solver.speed", "'300 kg'", "not allowed", "km/h"]),
         ("contact.friction=2", ["contact.friction", "less than or equal to 1"]),
+        # keys of list items and tagged unions (the known keys were listed empty before session 8)
+        ('excitation.defects=[{kind="weld_dip",rail="left",position=50.0}]',
+         ["excitation.defects.0.weld_dip.rail", "unknown key", "did you mean 'rails'"]),
+        ('excitation.defects=[{kind="weld_dip",rails="left",position=50.0,strt=1}]',
+         ["weld_dip.strt", "known keys here: kind, rails, position, shape, length, depth"]),
+        ('track.layout=[{kind="straight",length=30.0,radiuz=3}]',
+         ["track.layout.0.straight.radiuz", "known keys here: kind, length"]),
     ],
 )
 def test_bad_values_name_field_value_and_allowed(override, expected):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import difflib
 import tomllib
+import typing
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -77,15 +78,35 @@ def set_dotted(table: dict[str, Any], key: str, value: Any) -> None:
     node[parts[-1]] = value
 
 
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    """The spec classes an annotation can hold: itself, the items of a tuple or list, the members of a union."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    out: list[type[BaseModel]] = []
+    for arg in typing.get_args(annotation):
+        if arg is not Ellipsis:
+            out += _models_in(arg)
+    return out
+
+
 def _known_fields(model: type[BaseModel], path: tuple[str | int, ...]) -> list[str]:
+    """The field names of the spec at ``path`` (pydantic's error location): through sub-specs, list items
+    (an int in the path) and tagged unions (the tag, e.g. 'weld_dip', in the path)."""
+    candidates = [model]
     for part in path:
-        if not isinstance(part, str) or part not in model.model_fields:
+        if isinstance(part, int):
+            continue
+        nxt = []
+        for m in candidates:
+            if part in m.model_fields:
+                nxt += _models_in(m.model_fields[part].annotation)
+        if not nxt:  # a union's tag: the member whose kind is that tag
+            nxt = [m for m in candidates if part in typing.get_args(m.model_fields.get("kind").annotation)] \
+                if all("kind" in m.model_fields for m in candidates) else []
+        if not nxt:
             return []
-        annotation = model.model_fields[part].annotation
-        if not (isinstance(annotation, type) and issubclass(annotation, BaseModel)):
-            return []
-        model = annotation
-    return list(model.model_fields)
+        candidates = nxt
+    return list(candidates[0].model_fields) if len(candidates) == 1 else []
 
 
 def format_validation_error(exc: ValidationError, source: str) -> str:
