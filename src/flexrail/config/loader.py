@@ -100,9 +100,9 @@ def _known_fields(model: type[BaseModel], path: tuple[str | int, ...]) -> list[s
         for m in candidates:
             if part in m.model_fields:
                 nxt += _models_in(m.model_fields[part].annotation)
-        if not nxt:  # a union's tag: the member whose kind is that tag
-            nxt = [m for m in candidates if part in typing.get_args(m.model_fields.get("kind").annotation)] \
-                if all("kind" in m.model_fields for m in candidates) else []
+        if not nxt:  # a tagged union's tag (e.g. 'weld_dip'): the member whose kind is that tag
+            nxt = [m for m in candidates
+                   if "kind" in m.model_fields and part in typing.get_args(m.model_fields["kind"].annotation)]
         if not nxt:
             return []
         candidates = nxt

@@ -21,6 +21,7 @@ from flexrail.errors import ConfigError
 from flexrail.excitation.defects import wheel_defect_arrays
 from flexrail.excitation.rails import rail_irregularity_arrays
 from flexrail.results.dataset import check_channels
+from flexrail.results.store import kept_row_count
 from flexrail.solver.state import Excitation, KernelVehicle, Model, kernel_vehicle
 from flexrail.solver.wheel_rail import NORMAL_HERTZ, NORMAL_ZHAI_CONICAL, NORMAL_ZHAI_WORN, ContactParams
 from flexrail.track import build_track
@@ -163,10 +164,10 @@ def wheel_flexibility(track: TrackModel, wheelset_x: np.ndarray) -> np.ndarray:
     return out
 
 
-def _check_ring(spec: FlexrailSpec, vehicle: VehicleModel, track: TrackModel) -> None:
+def _check_ring(spec: FlexrailSpec, track: TrackModel) -> None:
     """Refuse a ring that cannot hold the car (its wheelsets would meet their own images around it); warn when
     the clear track between the last and the first wheelset is shorter than :data:`RING_GAP_MIN`."""
-    span = float(np.max(vehicle.wheelset_x) - np.min(vehicle.wheelset_x))
+    span = spec.vehicle.geometry.wheelset_span
     gap = track.ring_length - span
     if gap <= 0.0:
         raise ConfigError(
@@ -186,8 +187,6 @@ def _check_record(spec: FlexrailSpec, n_steps: int) -> None:
     if n_steps < 1:
         raise ConfigError(f"solver.duration = {sv.duration:g} s is shorter than half a time step (solver.time_step = "
                           f"{sv.time_step:g} s): the run would take no step; use solver.duration >= {sv.time_step:g} s")
-    from flexrail.results.store import kept_row_count
-
     if kept_row_count(n_steps // every, every, sv.time_step, sv.settling_time) < 1:
         raise ConfigError(
             f"output.decimation = {every} records every {every}-th step, and the run has {n_steps} steps "
@@ -206,7 +205,7 @@ def build_simulation(spec: FlexrailSpec) -> Simulation:
     track = _track(spec.track.modal_json())
     g = spec.vehicle.geometry
     table = _table(spec.contact.model_dump_json(), g.wheel_radius, g.half_rolling_circle_distance)
-    _check_ring(spec, vehicle, track)
+    _check_ring(spec, track)
     x_start = front_start(spec)
     _check_defects(spec, x_start + FADE_IN)
     n_steps = int(round(spec.solver.duration / spec.solver.time_step))
